@@ -1,0 +1,2 @@
+# cases/: the Case struct, the strict TOML loader, and the case library (*.toml).
+granval_module(NAME granval_cases DIR . LIBS tomlplusplus::tomlplusplus TEST_LIBS fmt::fmt)

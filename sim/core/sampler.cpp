@@ -1,0 +1,132 @@
+#include "granval/sim/sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granval::sim {
+
+LayerSampler::LayerSampler(int d, double h, int layers, double n_mean, std::int64_t particles,
+                           double m)
+    : d_(d), h_(h), layers_(layers), dy_(h / layers), n_mean_(n_mean), particles_(particles),
+      m_(m), acc_(static_cast<std::size_t>(layers) * kSlots, 0.0) {
+  if (layers < 1) throw std::invalid_argument("sampler: need at least one layer");
+  if (particles < 1) throw std::invalid_argument("sampler: need at least one particle");
+}
+
+int LayerSampler::layer_of(double y) const {
+  const int k = static_cast<int>(std::floor((y + 0.5 * h_) / dy_));
+  return std::clamp(k, 0, layers_ - 1);
+}
+
+void LayerSampler::add(double y, const Vec3& v) {
+  const int k = layer_of(y);
+  const double v2 = norm2(v);
+  double* a = &slot(k, kCount);
+  a[kCount] += 1.0;
+  a[kVx] += v.x;
+  a[kVy] += v.y;
+  a[kVz] += v.z;
+  a[kXX] += v.x * v.x;
+  a[kYY] += v.y * v.y;
+  a[kZZ] += v.z * v.z;
+  a[kXY] += v.x * v.y;
+  a[kXZ] += v.x * v.z;
+  a[kYZ] += v.y * v.z;
+  a[kV2X] += v2 * v.x;
+  a[kV2Y] += v2 * v.y;
+  a[kV2Z] += v2 * v.z;
+}
+
+void LayerSampler::add_collision(double y) { slot(layer_of(y), kColl) += 1.0; }
+
+void LayerSampler::add_collisional_to_layer(int k, double w, const Vec3& r, const Vec3& dp,
+                                            double dE) {
+  double* a = &slot(k, kCount);
+  a[kCxx] += w * dp.x * r.x;
+  a[kCyy] += w * dp.y * r.y;
+  a[kCzz] += w * dp.z * r.z;
+  a[kCxy] += w * 0.5 * (dp.x * r.y + dp.y * r.x);
+  a[kCxz] += w * 0.5 * (dp.x * r.z + dp.z * r.x);
+  a[kCyz] += w * 0.5 * (dp.y * r.z + dp.z * r.y);
+  a[kQcx] += w * dE * r.x;
+  a[kQcy] += w * dE * r.y;
+  a[kQcz] += w * dE * r.z;
+}
+
+void LayerSampler::add_collisional(double y1, const Vec3& r12, const Vec3& dp, double dE) {
+  const double lo = -0.5 * h_;
+  const double ya = std::clamp(std::min(y1, y1 + r12.y), lo, -lo);
+  const double yb = std::clamp(std::max(y1, y1 + r12.y), lo, -lo);
+  const int ka = layer_of(ya), kb = layer_of(yb);
+  if (ka == kb || yb - ya <= 0.0) {
+    add_collisional_to_layer(ka, 1.0, r12, dp, dE);
+    return;
+  }
+  // Share among the crossed layers by the length of the segment inside each.
+  for (int k = ka; k <= kb; ++k) {
+    const double top = std::min(yb, lo + (k + 1) * dy_);
+    const double bot = std::max(ya, lo + k * dy_);
+    if (top > bot) add_collisional_to_layer(k, (top - bot) / (yb - ya), r12, dp, dE);
+  }
+}
+
+void LayerSampler::end_block(double duration, int b, LayerProfiles& out) {
+  if (snapshots_ < 1) throw std::logic_error("sampler: block closed without snapshots");
+  if (duration <= 0.0) throw std::logic_error("sampler: block closed with zero duration");
+  const double S = static_cast<double>(snapshots_);
+  // One simulated particle stands for n̄ h / N particles per unit cross-section area.
+  const double weight = n_mean_ * h_ / static_cast<double>(particles_);
+  for (int k = 0; k < layers_; ++k) {
+    const double* a = &slot(k, kCount);
+    const double C = a[kCount];
+    const double n = C / S * weight / dy_;
+    out.at(Field::n, b, k) = n;
+    out.at(Field::n_particles, b, k) = C / S;
+    // Collisional transfer per unit volume and time (zero for DSMC).
+    const double cnorm = weight / (dy_ * duration);
+    double P[6] = {a[kCxx] * cnorm, a[kCyy] * cnorm, a[kCzz] * cnorm,
+                   a[kCxy] * cnorm, a[kCxz] * cnorm, a[kCyz] * cnorm};
+    double q[3] = {a[kQcx] * cnorm, a[kQcy] * cnorm, a[kQcz] * cnorm};
+    double T = 0.0, ux = 0.0, uy = 0.0, uz = 0.0;
+    if (C > 0) {
+      ux = a[kVx] / C, uy = a[kVy] / C, uz = a[kVz] / C;
+      const double xx = a[kXX] / C, yy = a[kYY] / C, zz = a[kZZ] / C;
+      const double xy = a[kXY] / C, xz = a[kXZ] / C, yz = a[kYZ] / C;
+      const double kin[6] = {n * m_ * (xx - ux * ux), n * m_ * (yy - uy * uy),
+                             n * m_ * (zz - uz * uz), n * m_ * (xy - ux * uy),
+                             n * m_ * (xz - ux * uz), n * m_ * (yz - uy * uz)};
+      T = (kin[0] + kin[1] + kin[2]) / (d_ * n);
+      for (int i = 0; i < 6; ++i) P[i] += kin[i];
+      // SPEC §2: q = (m/2) n ⟨V² V⟩ with V = v − u, expanded in raw moments:
+      // ⟨V²V_i⟩ = ⟨v²v_i⟩ − u_i⟨v²⟩ − 2 u_j⟨v_j v_i⟩ + 2 u_i u².
+      const double v2 = xx + yy + zz, u2 = ux * ux + uy * uy + uz * uz;
+      const double u[3] = {ux, uy, uz};
+      const double M[3][3] = {{xx, xy, xz}, {xy, yy, yz}, {xz, yz, zz}};
+      const double v2v[3] = {a[kV2X] / C, a[kV2Y] / C, a[kV2Z] / C};
+      for (int i = 0; i < 3; ++i) {
+        const double uM = u[0] * M[0][i] + u[1] * M[1][i] + u[2] * M[2][i];
+        q[i] += 0.5 * m_ * n * (v2v[i] - u[i] * v2 - 2.0 * uM + 2.0 * u[i] * u2);
+      }
+    }
+    out.at(Field::ux, b, k) = ux;
+    out.at(Field::uy, b, k) = uy;
+    out.at(Field::uz, b, k) = uz;
+    out.at(Field::T, b, k) = T;
+    out.at(Field::Pxx, b, k) = P[0];
+    out.at(Field::Pyy, b, k) = P[1];
+    out.at(Field::Pzz, b, k) = P[2];
+    out.at(Field::Pxy, b, k) = P[3];
+    out.at(Field::Pxz, b, k) = P[4];
+    out.at(Field::Pyz, b, k) = P[5];
+    out.at(Field::qx, b, k) = q[0];
+    out.at(Field::qy, b, k) = q[1];
+    out.at(Field::qz, b, k) = q[2];
+    // Each collision involves two particles; C/S particles live in the layer on average.
+    out.at(Field::coll_rate, b, k) = C > 0 ? 2.0 * a[kColl] / (duration * C / S) : 0.0;
+  }
+  std::fill(acc_.begin(), acc_.end(), 0.0);
+  snapshots_ = 0;
+}
+
+}  // namespace granval::sim

@@ -1,0 +1,61 @@
+// The layer sampler shared by every simulator (SPEC §6): accumulates raw velocity moments of
+// the particles in each slab of [−h/2, h/2] at sampling instants, plus collision counts and
+// (MD/DEM) collisional momentum and energy transfer, and closes them into one LayerProfiles
+// block of n, u, T, P_ij, q_i when a block ends.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "granval/sim/layer_profiles.hpp"
+#include "granval/sim/vec.hpp"
+
+namespace granval::sim {
+
+class LayerSampler {
+ public:
+  // n_mean: mean number density that `particles` simulated particles represent in the slab.
+  LayerSampler(int d, double h, int layers, double n_mean, std::int64_t particles, double m = 1.0);
+
+  int layer_of(double y) const;    // clamped to [0, layers)
+  int layers() const { return layers_; }
+
+  // One snapshot: call add() for every particle, then end_snapshot().
+  void add(double y, const Vec3& v);
+  void end_snapshot() { ++snapshots_; }
+
+  // A binary collision at height y (pair midpoint); counts for both partners.
+  void add_collision(double y);
+  // MD/DEM collisional transfer: particle 1 at y1 gives momentum dp and energy dE to particle
+  // 2 at y1 + r12.y (r12 = r2 − r1). Adds dp_i r12_j to P_ij and dE r12_j to q_j, shared among
+  // the layers the segment crosses in proportion to its length in each.
+  void add_collisional(double y1, const Vec3& r12, const Vec3& dp, double dE);
+
+  // Closes the block: duration = simulated time the block covered. Writes block `b` of `out`
+  // (which must have been resized) and resets the accumulators.
+  void end_block(double duration, int b, LayerProfiles& out);
+
+  std::int64_t snapshots() const { return snapshots_; }
+
+  // Raw accumulator state, for checkpoints.
+  std::vector<double>& raw() { return acc_; }
+  std::int64_t& raw_snapshots() { return snapshots_; }
+
+ private:
+  enum Slot : int { kCount, kVx, kVy, kVz, kXX, kYY, kZZ, kXY, kXZ, kYZ, kV2X, kV2Y, kV2Z,
+                    kColl, kCxx, kCyy, kCzz, kCxy, kCxz, kCyz, kQcx, kQcy, kQcz, kSlots };
+  double& slot(int layer, Slot s) { return acc_[static_cast<std::size_t>(layer) * kSlots + s]; }
+  void add_collisional_to_layer(int layer, double w, const Vec3& r12, const Vec3& dp, double dE);
+
+  int d_;
+  double h_;
+  int layers_;
+  double dy_;
+  double n_mean_;
+  std::int64_t particles_;
+  double m_;
+  std::int64_t snapshots_ = 0;
+  std::vector<double> acc_;
+};
+
+}  // namespace granval::sim

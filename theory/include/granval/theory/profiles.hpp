@@ -1,0 +1,36 @@
+// Analytic profiles of generalized hydrodynamics (SPEC §5), m = 1 unless given. In the scaled
+// coordinate s (ds = ν dy, ν = K T^{−1/2}):
+//   T(s) = −mγ s² + A s + B,   u_x(s) = a s + C,   y(s) = (1/K) ∫_0^s T(s')^{1/2} ds'.
+// One object covers all six classes; it evaluates accurately through γ → 0 and Φ → 0
+// (relative error ≲ 1e−10, no jump at any internal switch).
+#pragma once
+
+#include "granval/theory/classify.hpp"
+
+namespace granval::theory {
+
+class Profile {
+ public:
+  // Φ ≡ −2mBγ − A²/2. Requires T(s) > 0 on the range used.
+  Profile(double gamma, double A, double B, double a, double K, double C = 0.0, double m = 1.0);
+
+  double gamma() const { return gamma_; }
+  double Phi() const;
+  FlowClass flow_class(SignBands bands = {}) const;
+
+  double T(double s) const;          // temperature at s
+  double dT_ds(double s) const;
+  double u(double s) const;          // u_x(s) = a s + C
+  double y(double s) const;          // y(0) = 0; monotone in s
+  double s_of_y(double y) const;     // inverse of y(s) (Newton on the monotone map)
+  double T_of_y(double y) const { return T(s_of_y(y)); }
+  double u_of_y(double y) const { return u(s_of_y(y)); }
+  // ∂_y T and ∂²_y T from the chain rule (SPEC §5 identities hold for them).
+  double dT_dy(double s) const;
+  double d2T_dy2(double s) const;
+
+ private:
+  double gamma_, A_, B_, a_, K_, C_, m_;
+};
+
+}  // namespace granval::theory
