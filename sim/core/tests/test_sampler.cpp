@@ -1,0 +1,144 @@
+// Unit tests of the shared layer sampler (SPEC §2 moment definitions, §6 coarse-graining):
+// n, u, T, P_ij, q_i and collision rates from known particle sets, compared with the same
+// quantities computed here directly from central velocities V = v − u (independent of the
+// sampler's raw-moment expansion). Exact up to round-off (1e−12).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "granval/sim/sampler.hpp"
+
+using namespace granval::sim;
+
+namespace {
+
+struct Direct {
+  double n, ux, uy, uz, T, P[3][3], q[3];
+};
+
+// SPEC §2 by definition: n T = (m/d) Σ V², P_ij = m n ⟨V_i V_j⟩, q = (m/2) n ⟨V² V⟩.
+Direct direct(const std::vector<Vec3>& v, double n, int d, double m) {
+  Direct r{};
+  r.n = n;
+  Vec3 u{};
+  for (const auto& x : v) u += x;
+  u *= 1.0 / v.size();
+  r.ux = u.x, r.uy = u.y, r.uz = u.z;
+  double tr = 0;
+  for (const auto& x : v) {
+    const Vec3 V = x - u;
+    const double c[3] = {V.x, V.y, V.z};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) r.P[i][j] += m * n * c[i] * c[j] / v.size();
+      r.q[i] += 0.5 * m * n * norm2(V) * c[i] / v.size();
+    }
+    tr += m * norm2(V) / v.size();
+  }
+  r.T = tr / d;
+  return r;
+}
+
+}  // namespace
+
+// Three particles in layer 0 and one in layer 1 of a 2-layer slab, two identical snapshots:
+// every field of layer 0 equals its direct definition; n counts the particle weight n̄h/N.
+TEST(LayerSampler, MomentsMatchDefinitions) {
+  const int d = 3;
+  const double m = 2.0, h = 2.0, n_mean = 1.0;
+  LayerSampler s(d, h, 2, n_mean, 4, m);
+  const std::vector<Vec3> v0 = {{1, 0, 0.5}, {-1, 2, 0}, {0.5, 1, 3}};
+  for (int snap = 0; snap < 2; ++snap) {
+    for (const auto& v : v0) s.add(-0.5, v);
+    s.add(0.5, {7, 7, 7});
+    s.end_snapshot();
+  }
+  LayerProfiles out;
+  out.resize(1, 2);
+  s.end_block(1.0, 0, out);
+  // weight = n̄ h / N = 0.5 per particle, layer width 1: n = 3 · 0.5 = 1.5.
+  const Direct e = direct(v0, 1.5, d, m);
+  const double tol = 1e-12;
+  EXPECT_NEAR(out.at(Field::n, 0, 0), e.n, tol);
+  EXPECT_NEAR(out.at(Field::n_particles, 0, 0), 3.0, tol);
+  EXPECT_NEAR(out.at(Field::ux, 0, 0), e.ux, tol);
+  EXPECT_NEAR(out.at(Field::uy, 0, 0), e.uy, tol);
+  EXPECT_NEAR(out.at(Field::uz, 0, 0), e.uz, tol);
+  EXPECT_NEAR(out.at(Field::T, 0, 0), e.T, tol);
+  EXPECT_NEAR(out.at(Field::Pxx, 0, 0), e.P[0][0], tol);
+  EXPECT_NEAR(out.at(Field::Pyy, 0, 0), e.P[1][1], tol);
+  EXPECT_NEAR(out.at(Field::Pzz, 0, 0), e.P[2][2], tol);
+  EXPECT_NEAR(out.at(Field::Pxy, 0, 0), e.P[0][1], tol);
+  EXPECT_NEAR(out.at(Field::Pxz, 0, 0), e.P[0][2], tol);
+  EXPECT_NEAR(out.at(Field::Pyz, 0, 0), e.P[1][2], tol);
+  EXPECT_NEAR(out.at(Field::qx, 0, 0), e.q[0], tol);
+  EXPECT_NEAR(out.at(Field::qy, 0, 0), e.q[1], tol);
+  EXPECT_NEAR(out.at(Field::qz, 0, 0), e.q[2], tol);
+  // One particle at rest relative to its mean: T = 0, q = 0 in layer 1.
+  EXPECT_NEAR(out.at(Field::n, 0, 1), 0.5, tol);
+  EXPECT_NEAR(out.at(Field::T, 0, 1), 0.0, tol);
+  EXPECT_NEAR(out.at(Field::qy, 0, 1), 0.0, tol);
+}
+
+// d = 2: T is the trace over two components (n T = (m/2) Σ V², SPEC §2).
+TEST(LayerSampler, TwoDimensionalTemperature) {
+  LayerSampler s(2, 1.0, 1, 1.0, 2, 1.0);
+  s.add(0.0, {1, 0, 0});
+  s.add(0.1, {-1, 2, 0});
+  s.end_snapshot();
+  LayerProfiles out;
+  out.resize(1, 1);
+  s.end_block(1.0, 0, out);
+  const Direct e = direct({{1, 0, 0}, {-1, 2, 0}}, 1.0, 2, 1.0);
+  EXPECT_NEAR(out.at(Field::T, 0, 0), e.T, 1e-12);
+  EXPECT_NEAR(out.at(Field::T, 0, 0), 1.0, 1e-12);  // u = (0, 1), V = ±(1, −1): ⟨V²⟩ = 2, /d
+}
+
+// Collision rate per particle per unit time: each collision counts for both partners, over
+// the mean particle number in the layer: 2 · 5 collisions / (duration 2 · 3 particles).
+// Accumulators are reset by end_block (the next block starts from zero).
+TEST(LayerSampler, CollisionRateAndReset) {
+  LayerSampler s(3, 2.0, 2, 1.0, 4, 1.0);
+  for (int snap = 0; snap < 3; ++snap) {
+    for (int i = 0; i < 3; ++i) s.add(-0.5, {double(i), 0, 0});
+    s.add(0.5, {0, 0, 0});
+    s.end_snapshot();
+  }
+  for (int i = 0; i < 5; ++i) s.add_collision(-0.2);
+  LayerProfiles out;
+  out.resize(2, 2);
+  s.end_block(2.0, 0, out);
+  EXPECT_NEAR(out.at(Field::coll_rate, 0, 0), 2.0 * 5 / (2.0 * 3), 1e-12);
+  EXPECT_EQ(out.at(Field::coll_rate, 0, 1), 0.0);
+  EXPECT_EQ(s.snapshots(), 0);
+  EXPECT_THROW(s.end_block(1.0, 1, out), std::logic_error);  // no snapshot in the new block
+  s.add(0.5, {1, 0, 0});
+  s.end_snapshot();
+  s.end_block(1.0, 1, out);
+  EXPECT_EQ(out.at(Field::n_particles, 1, 0), 0.0);
+  EXPECT_EQ(out.at(Field::n_particles, 1, 1), 1.0);
+}
+
+// Collisional transfer (MD/DEM): a pair whose segment spans two layers equally gives half of
+// dp_x r_y (symmetrised) to each; per unit volume and time with the particle weight n̄h/N.
+TEST(LayerSampler, CollisionalTransferSharedByLength) {
+  LayerSampler s(3, 2.0, 2, 1.0, 2, 1.0);
+  s.add(-0.5, {0, 0, 0});
+  s.add(0.5, {0, 0, 0});
+  s.end_snapshot();
+  s.add_collisional(-0.5, {0, 1.0, 0}, {2.0, 0, 0}, 0.0);
+  LayerProfiles out;
+  out.resize(1, 2);
+  s.end_block(1.0, 0, out);
+  // weight 1 (n̄ h / N = 1), layer width 1, duration 1: Pxy = ½ (dp_x r_y) · ½ per layer.
+  EXPECT_NEAR(out.at(Field::Pxy, 0, 0), 0.5, 1e-12);
+  EXPECT_NEAR(out.at(Field::Pxy, 0, 1), 0.5, 1e-12);
+}
+
+// layer_of clamps positions on or outside the walls into the edge layers.
+TEST(LayerSampler, LayerOfClamps) {
+  LayerSampler s(3, 15.0, 25, 1.0, 10, 1.0);
+  EXPECT_EQ(s.layer_of(-7.5), 0);
+  EXPECT_EQ(s.layer_of(-8.0), 0);
+  EXPECT_EQ(s.layer_of(7.5), 24);
+  EXPECT_EQ(s.layer_of(0.0), 12);
+}
