@@ -1,0 +1,77 @@
+// The case library around the single-case loader (schema in cases/README.md): presets that
+// scale the resolution and select cases, sweeps (series of cases judged together), and the
+// vocabulary that rules may use. Everything here is plain data parsed strictly, like load_case.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granval/cases/case.hpp"
+#include "granval/cases/load.hpp"
+
+namespace granval::cases {
+
+// Vocabulary of cases::Rule (the loader rejects anything else, listing these).
+const std::vector<std::string>& rule_quantities();  // "class", "gamma", "eta", "p_uniform", ...
+const std::vector<std::string>& rule_references();  // "expected", "grad", "ns", "baseline", ...
+const std::vector<std::string>& rule_kinds();       // "statistical", "discretization", ...
+const std::vector<std::string>& method_names();     // "dsmc", "edmd", "lammps"
+// Quantities the harness evaluates itself from the profiles (validate), not validation::judge.
+bool is_harness_quantity(const std::string& quantity);
+
+// A preset (cases/presets.toml): which cases run and at what resolution. Resolution is scaled,
+// never set per case: N → max(N_min, round(N · N_scale)) for every method, blocks replaced when
+// given, block_time and warm-up times multiplied by their scales.
+struct Preset {
+  std::string name;
+  std::string description;
+  std::vector<std::string> cases;    // glob patterns on case names ("system_*")
+  std::vector<std::string> sweeps;   // glob patterns on sweep names
+  std::vector<std::string> methods;  // methods run (intersected with each case's); empty = all
+  double N_scale = 1.0;
+  std::int64_t N_min = 0;
+  std::optional<int> blocks;
+  double block_time_scale = 1.0;
+  double warmup_scale = 1.0;
+  double budget_min = 0.0;  // documented wall-clock budget on 2 cores (minutes), not enforced
+};
+
+std::vector<Preset> load_presets(const std::string& path);  // throws CaseError
+Preset find_preset(const std::vector<Preset>& presets, const std::string& name);
+// The case at the preset's resolution; the result is range-checked again (check_case).
+Case apply_preset(const Case& c, const Preset& p);
+
+// A sweep (cases/sweeps/*.toml): cases judged together by rules that need several of them,
+// e.g. where γ changes sign along increasing a. Members are either named case files or a grid
+// over a base case (one member per combination of alpha × T_ratio × dU).
+struct SweepRule {
+  std::string id;
+  std::string quantity;   // "gamma_transition" | "Phi_transition" | "lambda_trend" | "eta_trend"
+  std::string reference;  // "grad" (a_LTu, a_LTy of the theory module) | "sign" (trend only)
+  std::string kind;
+  double n_sigma = 2.0;
+  double tol_abs = 0.0;
+  double tol_rel = 0.0;
+  bool known_deviation = false;
+  std::string source;
+};
+
+struct Sweep {
+  std::string name, source, description;
+  std::vector<std::string> members;  // case names (named form) — empty for a grid
+  std::vector<Case> grid_cases;      // expanded grid members (grid form)
+  std::vector<SweepRule> rules;
+};
+
+Sweep load_sweep(const std::string& path);  // throws CaseError
+
+// Case files and sweep files of a library directory (cases/): *.toml directly under it except
+// presets.toml, and sweeps/*.toml. Sorted by name.
+std::vector<std::string> case_files(const std::string& dir);
+std::vector<std::string> sweep_files(const std::string& dir);
+// Shell-style glob with * and ? on a whole name.
+bool glob_match(const std::string& pattern, const std::string& name);
+
+}  // namespace granval::cases

@@ -1,0 +1,260 @@
+// Presets, sweeps, rule vocabulary and file discovery of the case library (cases/README.md).
+#include "granval/cases/library.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "load_detail.hpp"
+
+namespace granval::cases {
+
+const std::vector<std::string>& rule_quantities() {
+  // Measured keys (validation::Measured), signs, and the harness's own profile checks.
+  static const std::vector<std::string> q = {
+      "class",   "gamma_sign", "Phi_sign",  "a",         "gamma",     "Phi",
+      "K",       "dT",         "p",         "eta",       "lambda",    "theta_x",
+      "theta_y", "phi",        "p_uniform", "T_uniform", "u_uniform", "haff_zeta"};
+  return q;
+}
+const std::vector<std::string>& rule_references() {
+  static const std::vector<std::string> r = {"expected", "grad", "ns", "baseline", "exact"};
+  return r;
+}
+const std::vector<std::string>& rule_kinds() {
+  static const std::vector<std::string> k = {"statistical", "discretization", "regression",
+                                             "theory-limitation"};
+  return k;
+}
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> m = {"dsmc", "edmd", "lammps"};
+  return m;
+}
+bool is_harness_quantity(const std::string& q) {
+  return q == "p_uniform" || q == "T_uniform" || q == "u_uniform" || q == "haff_zeta";
+}
+
+bool glob_match(const std::string& pat, const std::string& s) {
+  // Iterative matcher with backtracking on the last '*'.
+  std::size_t p = 0, i = 0, star = std::string::npos, mark = 0;
+  while (i < s.size()) {
+    if (p < pat.size() && (pat[p] == '?' || pat[p] == s[i])) {
+      ++p;
+      ++i;
+    } else if (p < pat.size() && pat[p] == '*') {
+      star = p++;
+      mark = i;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      i = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pat.size() && pat[p] == '*') ++p;
+  return p == pat.size();
+}
+
+namespace {
+std::vector<std::string> toml_in(const std::filesystem::path& dir, bool skip_presets) {
+  std::vector<std::string> out;
+  if (!std::filesystem::is_directory(dir)) return out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (!e.is_regular_file() || e.path().extension() != ".toml") continue;
+    if (skip_presets && e.path().filename() == "presets.toml") continue;
+    out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> case_files(const std::string& dir) {
+  return toml_in(dir, true);
+}
+std::vector<std::string> sweep_files(const std::string& dir) {
+  return toml_in(std::filesystem::path(dir) / "sweeps", false);
+}
+
+// ---- presets --------------------------------------------------------------------------------
+
+std::vector<Preset> load_presets(const std::string& path) {
+  detail::Reader r{path, {}};
+  const toml::table root = detail::parse_toml(detail::read_text(path), path);
+  const std::vector<std::string> keys = {"description",  "cases",     "sweeps", "methods",
+                                         "N_scale",      "N_min",     "blocks", "block_time_scale",
+                                         "warmup_scale", "budget_min"};
+  std::vector<Preset> out;
+  for (auto&& [k, v] : root) {
+    const std::string name(k.str());
+    const toml::table* t = r.table(root, "", name);
+    r.check_keys(*t, name, keys);
+    Preset p;
+    p.name = name;
+    r.read(*t, name, "description", p.description);
+    r.read(*t, name, "cases", p.cases);
+    r.read(*t, name, "sweeps", p.sweeps);
+    r.read(*t, name, "methods", p.methods);
+    r.read(*t, name, "N_scale", p.N_scale);
+    r.read(*t, name, "N_min", p.N_min);
+    if (r.get(*t, name, "blocks")) {
+      int b = 0;
+      r.read(*t, name, "blocks", b);
+      p.blocks = b;
+    }
+    r.read(*t, name, "block_time_scale", p.block_time_scale);
+    r.read(*t, name, "warmup_scale", p.warmup_scale);
+    r.read(*t, name, "budget_min", p.budget_min);
+    const detail::Checker c{path, &r.lines};
+    if (!(p.N_scale > 0) || !std::isfinite(p.N_scale))
+      c.bad(name + ".N_scale", detail::fmt_num(p.N_scale), "N_scale > 0");
+    if (p.N_min < 0) c.bad(name + ".N_min", std::to_string(p.N_min), "N_min >= 0");
+    if (p.blocks && *p.blocks < 2)
+      c.bad(name + ".blocks", std::to_string(*p.blocks), "blocks >= 2");
+    if (!(p.block_time_scale > 0))
+      c.bad(name + ".block_time_scale", detail::fmt_num(p.block_time_scale),
+            "block_time_scale > 0");
+    if (!(p.warmup_scale > 0))
+      c.bad(name + ".warmup_scale", detail::fmt_num(p.warmup_scale), "warmup_scale > 0");
+    for (const auto& m : p.methods) c.in(name + ".methods", m, method_names());
+    if (p.cases.empty() && p.sweeps.empty())
+      c.bad(name + ".cases", "[]", "at least one case or sweep pattern");
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+Preset find_preset(const std::vector<Preset>& presets, const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& p : presets) {
+    if (p.name == name) return p;
+    names.push_back(p.name);
+  }
+  throw CaseError("unknown preset \"" + name + "\", expected one of: " + detail::join(names));
+}
+
+Case apply_preset(const Case& c, const Preset& p) {
+  Case out = c;
+  const auto scale = [&](std::int64_t N) {
+    return std::max<std::int64_t>(p.N_min, std::llround(static_cast<double>(N) * p.N_scale));
+  };
+  out.dsmc.N = scale(c.dsmc.N);
+  out.edmd.N = scale(c.edmd.N);
+  out.lammps.N = scale(c.lammps.N);
+  if (p.blocks) out.sampling.blocks = *p.blocks;
+  out.sampling.block_time = c.sampling.block_time * p.block_time_scale;
+  out.sampling.warmup_min = c.sampling.warmup_min * p.warmup_scale;
+  out.sampling.warmup_max = c.sampling.warmup_max * p.warmup_scale;
+  if (out.sampling.sample_interval >= out.sampling.block_time) out.sampling.sample_interval = 0;
+  if (!p.methods.empty()) {
+    std::vector<std::string> keep;
+    for (const auto& m : c.methods)
+      if (std::find(p.methods.begin(), p.methods.end(), m) != p.methods.end()) keep.push_back(m);
+    out.methods = keep;  // may be empty: the preset does not run this case
+    if (keep.empty()) return out;
+    // Rules restricted to methods the preset does not run are dropped with them.
+    std::vector<Rule> rules;
+    for (auto r : out.rules) {
+      std::vector<std::string> rm;
+      for (const auto& m : r.methods)
+        if (std::find(keep.begin(), keep.end(), m) != keep.end()) rm.push_back(m);
+      if (!r.methods.empty() && rm.empty()) continue;
+      r.methods = rm;
+      rules.push_back(std::move(r));
+    }
+    out.rules = std::move(rules);
+  }
+  try {
+    check_case(out);
+  } catch (const CaseError& e) {
+    throw CaseError(std::string(e.what()) + " (after preset " + p.name + ")");
+  }
+  return out;
+}
+
+// ---- sweeps ---------------------------------------------------------------------------------
+
+Sweep load_sweep(const std::string& path) {
+  detail::Reader r{path, {}};
+  const toml::table root = detail::parse_toml(detail::read_text(path), path);
+  r.check_keys(root, "", {"name", "description", "members", "base", "grid", "rules"});
+  Sweep s;
+  s.source = path;
+  s.name = std::filesystem::path(path).stem().string();
+  std::string name = s.name;
+  r.read(root, "", "name", name);
+  if (name != s.name)
+    r.fail(r.line_of("name"), "name = \"" + name + "\", expected \"" + s.name +
+                                  "\" (the sweep name is the file name)");
+  r.read(root, "", "description", s.description);
+  r.read(root, "", "members", s.members);
+  const toml::table* base = r.table(root, "", "base");
+  const toml::table* grid = r.table(root, "", "grid");
+  const detail::Checker top{path, &r.lines};
+  if (s.members.empty() == (base == nullptr))
+    top.bad("members", s.members.empty() ? "[]" : "[…]",
+            "either members = [case names] or a [base] case with a [grid], not both");
+  if ((base == nullptr) != (grid == nullptr))
+    top.bad(base ? "grid" : "base", "(missing)", "[base] and [grid] together");
+  if (base) {
+    Case b;
+    detail::read_case_body(r, *base, "base", b, {});
+    r.check_keys(*grid, "grid", {"alpha", "T_ratio", "dU"});
+    std::vector<double> alphas{b.physics.alpha}, ratios{b.physics.T_ratio}, dus{b.physics.dU};
+    r.read(*grid, "grid", "alpha", alphas);
+    r.read(*grid, "grid", "T_ratio", ratios);
+    r.read(*grid, "grid", "dU", dus);
+    // Range errors of members point at the line that set the value: [grid] or [base].
+    std::map<std::string, int> lines;
+    for (const auto& [k, l] : r.lines)
+      if (k.rfind("base.", 0) == 0) lines[k.substr(5)] = l;
+    for (const char* g : {"alpha", "T_ratio", "dU"})
+      if (r.line_of(std::string("grid.") + g) > 0)
+        lines[std::string("physics.") + g] = r.line_of(std::string("grid.") + g);
+    for (double al : alphas)
+      for (double tr : ratios)
+        for (double du : dus) {
+          Case m = b;
+          m.physics.alpha = al;
+          m.physics.T_ratio = tr;
+          m.physics.dU = du;
+          m.name = s.name + "-a" + detail::fmt_num(al) + "-T" + detail::fmt_num(tr) + "-dU" +
+                   detail::fmt_num(du);
+          m.source = path;
+          detail::check(m, detail::Checker{path, &lines});
+          s.grid_cases.push_back(std::move(m));
+        }
+  }
+  const std::vector<std::string> quantities = {"gamma_transition", "Phi_transition", "lambda_trend",
+                                               "eta_trend"};
+  const std::vector<std::string> references = {"grad", "sign"};
+  if (const toml::node* n = r.get(root, "", "rules")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      r.fail(r.line_of("rules"),
+             "rules = " + detail::node_text(*n) + ", expected [[rules]] tables");
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::table& t = *arr->get(i)->as_table();
+      const std::string rp = "rules[" + std::to_string(i) + "]";
+      r.lines[rp] = static_cast<int>(t.source().begin.line);
+      r.check_keys(t, rp,
+                   {"id", "quantity", "reference", "kind", "n_sigma", "tol_abs", "tol_rel",
+                    "known_deviation", "source"});
+      SweepRule sr;
+      detail::read_rule_common(r, t, rp, sr.id, sr.quantity, sr.reference, sr.kind, sr.n_sigma,
+                               sr.tol_abs, sr.tol_rel, sr.known_deviation, sr.source);
+      const detail::Checker k{path, &r.lines};
+      if (sr.id.empty() || !ids.insert(sr.id).second)
+        k.bad(rp + ".id", "\"" + sr.id + "\"", "a non-empty id unique within the sweep");
+      k.rule_fields(rp, sr.quantity, quantities, sr.reference, references, sr.kind, sr.n_sigma,
+                    sr.tol_abs, sr.tol_rel, sr.source);
+      s.rules.push_back(std::move(sr));
+    }
+  }
+  return s;
+}
+
+}  // namespace granval::cases

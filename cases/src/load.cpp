@@ -1,0 +1,483 @@
+// Strict TOML case loader (cases/README.md). Every fault is one CaseError line:
+//   <file>:<line>: <key> = <value>, expected <allowed>
+// Parsing records the line of every key, then one set of range checks serves both parsed
+// cases (with lines) and cases built in code (check_case, without lines).
+#include "granval/cases/load.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "granval/cases/library.hpp"
+#include "load_detail.hpp"
+
+namespace granval::cases {
+
+namespace detail {
+
+std::string fmt_num(double x) {
+  std::ostringstream o;
+  o << x;
+  return o.str();
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string node_text(const toml::node& n) {
+  if (auto s = n.as_string()) return "\"" + s->get() + "\"";
+  std::ostringstream o;
+  if (n.is_table())
+    o << "{…}";
+  else if (n.is_array())
+    o << "[…]";
+  else if (auto i = n.as_integer())
+    o << i->get();
+  else if (auto f = n.as_floating_point())
+    o << f->get();
+  else if (auto b = n.as_boolean())
+    o << (b->get() ? "true" : "false");
+  else
+    o << "?";
+  return o.str();
+}
+
+[[noreturn]] void Reader::fail(int line, const std::string& msg) const {
+  throw CaseError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + msg);
+}
+
+std::string Reader::full(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+void Reader::check_keys(const toml::table& t, const std::string& prefix,
+                        const std::vector<std::string>& allowed) const {
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      fail(static_cast<int>(k.source().begin.line),
+           "unknown key " + full(prefix, key) + ", expected one of: " + join(allowed));
+  }
+}
+
+const toml::node* Reader::get(const toml::table& t, const std::string& prefix,
+                              const std::string& key) {
+  const toml::node* n = t.get(key);
+  if (n) lines[full(prefix, key)] = static_cast<int>(n->source().begin.line);
+  return n;
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  double& out) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return;
+  if (auto f = n->as_floating_point())
+    out = f->get();
+  else if (auto i = n->as_integer())
+    out = static_cast<double>(i->get());
+  else
+    fail(line_of(full(prefix, key)),
+         full(prefix, key) + " = " + node_text(*n) + ", expected a number");
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  std::int64_t& out) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return;
+  if (auto i = n->as_integer()) {
+    out = i->get();
+    return;
+  }
+  // 2e5 is a float in TOML; accept it when it is an exact integer (N = 2e5 reads naturally).
+  if (auto f = n->as_floating_point()) {
+    const double x = f->get();
+    if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 9e15) {
+      out = static_cast<std::int64_t>(x);
+      return;
+    }
+  }
+  fail(line_of(full(prefix, key)),
+       full(prefix, key) + " = " + node_text(*n) + ", expected an integer");
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  int& out) {
+  std::int64_t v = out;
+  read(t, prefix, key, v);
+  if (v < -1000000000 || v > 1000000000)
+    fail(line_of(full(prefix, key)), full(prefix, key) + " = " + std::to_string(v) +
+                                         ", expected an integer of reasonable size");
+  out = static_cast<int>(v);
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  bool& out) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return;
+  if (auto b = n->as_boolean())
+    out = b->get();
+  else
+    fail(line_of(full(prefix, key)),
+         full(prefix, key) + " = " + node_text(*n) + ", expected true or false");
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  std::string& out) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return;
+  if (auto s = n->as_string())
+    out = s->get();
+  else
+    fail(line_of(full(prefix, key)),
+         full(prefix, key) + " = " + node_text(*n) + ", expected a string");
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  std::vector<std::string>& out) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return;
+  const toml::array* a = n->as_array();
+  if (!a)
+    fail(line_of(full(prefix, key)),
+         full(prefix, key) + " = " + node_text(*n) + ", expected an array of strings");
+  out.clear();
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    if (auto s = e.as_string())
+      out.push_back(s->get());
+    else
+      fail(static_cast<int>(e.source().begin.line), full(prefix, key) + "[" + std::to_string(i) +
+                                                        "] = " + node_text(e) +
+                                                        ", expected a string");
+  }
+}
+
+void Reader::read(const toml::table& t, const std::string& prefix, const std::string& key,
+                  std::vector<double>& out) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return;
+  const toml::array* a = n->as_array();
+  if (!a)
+    fail(line_of(full(prefix, key)),
+         full(prefix, key) + " = " + node_text(*n) + ", expected an array of numbers");
+  out.clear();
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    if (auto f = e.as_floating_point())
+      out.push_back(f->get());
+    else if (auto in = e.as_integer())
+      out.push_back(static_cast<double>(in->get()));
+    else
+      fail(static_cast<int>(e.source().begin.line), full(prefix, key) + "[" + std::to_string(i) +
+                                                        "] = " + node_text(e) +
+                                                        ", expected a number");
+  }
+}
+
+const toml::table* Reader::table(const toml::table& t, const std::string& prefix,
+                                 const std::string& key) {
+  const toml::node* n = get(t, prefix, key);
+  if (!n) return nullptr;
+  if (!n->is_table())
+    fail(line_of(full(prefix, key)), full(prefix, key) + " = " + node_text(*n) +
+                                         ", expected a table [" + full(prefix, key) + "]");
+  return n->as_table();
+}
+
+int Reader::line_of(const std::string& key) const {
+  auto it = lines.find(key);
+  return it == lines.end() ? 0 : it->second;
+}
+
+toml::table parse_toml(const std::string& text, const std::string& file) {
+  try {
+    return toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw CaseError(file + ":" + std::to_string(e.source().begin.line) + ": " +
+                    std::string(e.description()));
+  }
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path + ": cannot open case file (missing or unreadable)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// ---- the Case sections ----------------------------------------------------------------------
+
+const std::vector<std::string> kPhysicsKeys = {"d",      "alpha", "T_ratio", "dU",
+                                               "U_mean", "h",     "walls",   "solid_fraction"};
+const std::vector<std::string> kSamplingKeys = {"layers",     "blocks",     "warmup_min",
+                                                "warmup_max", "block_time", "sample_interval"};
+const std::vector<std::string> kDsmcKeys = {"N", "cells_per_mfp", "dt_per_tcoll"};
+const std::vector<std::string> kEdmdKeys = {"N", "aspect", "tc_model", "t_c"};
+const std::vector<std::string> kLammpsKeys = {"N", "contact_time", "steps_per_contact"};
+const std::vector<std::string> kRuleKeys = {"id",      "quantity", "reference", "kind",
+                                            "n_sigma", "tol_abs",  "tol_rel",   "known_deviation",
+                                            "source",  "methods"};
+
+void read_rule_common(Reader& r, const toml::table& t, const std::string& p, std::string& id,
+                      std::string& quantity, std::string& reference, std::string& kind,
+                      double& n_sigma, double& tol_abs, double& tol_rel, bool& known,
+                      std::string& source) {
+  r.read(t, p, "id", id);
+  r.read(t, p, "quantity", quantity);
+  r.read(t, p, "reference", reference);
+  r.read(t, p, "kind", kind);
+  r.read(t, p, "n_sigma", n_sigma);
+  r.read(t, p, "tol_abs", tol_abs);
+  r.read(t, p, "tol_rel", tol_rel);
+  r.read(t, p, "known_deviation", known);
+  r.read(t, p, "source", source);
+}
+
+void read_case_body(Reader& r, const toml::table& root, const std::string& p, Case& c,
+                    const std::vector<std::string>& extra_top_keys) {
+  std::vector<std::string> top = {"name",     "description", "expected_class", "methods", "physics",
+                                  "sampling", "dsmc",        "edmd",           "lammps",  "rules"};
+  top.insert(top.end(), extra_top_keys.begin(), extra_top_keys.end());
+  r.check_keys(root, p, top);
+  r.read(root, p, "description", c.description);
+  std::string ec;
+  if (r.get(root, p, "expected_class")) {
+    r.read(root, p, "expected_class", ec);
+    c.expected_class = ec;
+  }
+  r.read(root, p, "methods", c.methods);
+  const auto sub = [&](const char* k) { return Reader::full(p, k); };
+  if (auto t = r.table(root, p, "physics")) {
+    r.check_keys(*t, sub("physics"), kPhysicsKeys);
+    auto& ph = c.physics;
+    r.read(*t, sub("physics"), "d", ph.d);
+    r.read(*t, sub("physics"), "alpha", ph.alpha);
+    r.read(*t, sub("physics"), "T_ratio", ph.T_ratio);
+    r.read(*t, sub("physics"), "dU", ph.dU);
+    r.read(*t, sub("physics"), "U_mean", ph.U_mean);
+    r.read(*t, sub("physics"), "h", ph.h);
+    r.read(*t, sub("physics"), "walls", ph.walls);
+    r.read(*t, sub("physics"), "solid_fraction", ph.solid_fraction);
+  }
+  if (auto t = r.table(root, p, "sampling")) {
+    r.check_keys(*t, sub("sampling"), kSamplingKeys);
+    auto& s = c.sampling;
+    r.read(*t, sub("sampling"), "layers", s.layers);
+    r.read(*t, sub("sampling"), "blocks", s.blocks);
+    r.read(*t, sub("sampling"), "warmup_min", s.warmup_min);
+    r.read(*t, sub("sampling"), "warmup_max", s.warmup_max);
+    r.read(*t, sub("sampling"), "block_time", s.block_time);
+    r.read(*t, sub("sampling"), "sample_interval", s.sample_interval);
+  }
+  if (auto t = r.table(root, p, "dsmc")) {
+    r.check_keys(*t, sub("dsmc"), kDsmcKeys);
+    r.read(*t, sub("dsmc"), "N", c.dsmc.N);
+    r.read(*t, sub("dsmc"), "cells_per_mfp", c.dsmc.cells_per_mfp);
+    r.read(*t, sub("dsmc"), "dt_per_tcoll", c.dsmc.dt_per_tcoll);
+  }
+  if (auto t = r.table(root, p, "edmd")) {
+    r.check_keys(*t, sub("edmd"), kEdmdKeys);
+    r.read(*t, sub("edmd"), "N", c.edmd.N);
+    r.read(*t, sub("edmd"), "aspect", c.edmd.aspect);
+    r.read(*t, sub("edmd"), "tc_model", c.edmd.tc_model);
+    r.read(*t, sub("edmd"), "t_c", c.edmd.t_c);
+  }
+  if (auto t = r.table(root, p, "lammps")) {
+    r.check_keys(*t, sub("lammps"), kLammpsKeys);
+    r.read(*t, sub("lammps"), "N", c.lammps.N);
+    r.read(*t, sub("lammps"), "contact_time", c.lammps.contact_time);
+    r.read(*t, sub("lammps"), "steps_per_contact", c.lammps.steps_per_contact);
+  }
+  if (const toml::node* n = r.get(root, p, "rules")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      r.fail(r.line_of(sub("rules")),
+             sub("rules") + " = " + node_text(*n) + ", expected an array of tables [[rules]]");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::table& t = *arr->get(i)->as_table();
+      const std::string rp = sub("rules") + "[" + std::to_string(i) + "]";
+      r.lines[rp] = static_cast<int>(t.source().begin.line);
+      r.check_keys(t, rp, kRuleKeys);
+      Rule rule;
+      read_rule_common(r, t, rp, rule.id, rule.quantity, rule.reference, rule.kind, rule.n_sigma,
+                       rule.tol_abs, rule.tol_rel, rule.known_deviation, rule.source);
+      r.read(t, rp, "methods", rule.methods);
+      c.rules.push_back(std::move(rule));
+    }
+  }
+}
+
+// ---- range checks ---------------------------------------------------------------------------
+
+void Checker::bad(const std::string& key, const std::string& value,
+                  const std::string& expected) const {
+  int line = 0;
+  if (lines) {
+    auto it = lines->find(key);
+    if (it != lines->end()) line = it->second;
+    // A key that is absent takes its default; point at its table if that has a line.
+    if (line == 0) {
+      const auto dot = key.rfind('.');
+      if (dot != std::string::npos) {
+        auto jt = lines->find(key.substr(0, dot));
+        if (jt != lines->end()) line = jt->second;
+      }
+    }
+  }
+  throw CaseError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + key +
+                  " = " + value + ", expected " + expected);
+}
+
+void Checker::in(const std::string& key, const std::string& value,
+                 const std::vector<std::string>& allowed) const {
+  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
+    bad(key, "\"" + value + "\"", "one of: " + join(allowed));
+}
+
+void Checker::rule_fields(const std::string& rp, const std::string& quantity,
+                          const std::vector<std::string>& quantities, const std::string& reference,
+                          const std::vector<std::string>& references, const std::string& kind,
+                          double n_sigma, double tol_abs, double tol_rel,
+                          const std::string& source) const {
+  in(rp + ".quantity", quantity, quantities);
+  in(rp + ".reference", reference, references);
+  in(rp + ".kind", kind, rule_kinds());
+  if (!(n_sigma >= 0) || !std::isfinite(n_sigma))
+    bad(rp + ".n_sigma", fmt_num(n_sigma), "0 <= n_sigma (finite)");
+  if (!(tol_abs >= 0) || !std::isfinite(tol_abs))
+    bad(rp + ".tol_abs", fmt_num(tol_abs), "0 <= tol_abs (finite)");
+  if (!(tol_rel >= 0) || !std::isfinite(tol_rel))
+    bad(rp + ".tol_rel", fmt_num(tol_rel), "0 <= tol_rel (finite)");
+  if (source.empty())
+    bad(rp + ".source", "\"\"", "a non-empty source for the tolerance (STYLE §4)");
+}
+
+void check(const Case& c, const Checker& k) {
+  const auto& ph = c.physics;
+  if (c.name.empty()) k.bad("name", "\"\"", "a non-empty case name");
+  for (char ch : c.name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+      k.bad("name", "\"" + c.name + "\"", "letters, digits, '_', '-' or '.'");
+  if (ph.d != 2 && ph.d != 3) k.bad("physics.d", std::to_string(ph.d), "d = 2 or d = 3");
+  if (!(ph.alpha > 0 && ph.alpha <= 1)) k.bad("physics.alpha", fmt_num(ph.alpha), "0 < alpha <= 1");
+  if (!(ph.T_ratio > 0) || !std::isfinite(ph.T_ratio))
+    k.bad("physics.T_ratio", fmt_num(ph.T_ratio), "T_ratio > 0 (T+/T-, finite)");
+  if (!(ph.h > 0) || !std::isfinite(ph.h)) k.bad("physics.h", fmt_num(ph.h), "h > 0 (finite)");
+  if (!(ph.dU >= 0) || !std::isfinite(ph.dU))
+    k.bad("physics.dU", fmt_num(ph.dU), "dU >= 0 (finite; U+ - U- in sqrt(2T-/m))");
+  if (!std::isfinite(ph.U_mean)) k.bad("physics.U_mean", fmt_num(ph.U_mean), "a finite number");
+  if (!(ph.solid_fraction > 0 && ph.solid_fraction < 0.5))
+    k.bad("physics.solid_fraction", fmt_num(ph.solid_fraction), "0 < solid_fraction < 0.5");
+  if (!ph.walls && ph.dU != 0)
+    k.bad("physics.dU", fmt_num(ph.dU), "dU = 0 when walls = false (no walls to shear)");
+  if (!ph.walls && ph.T_ratio != 1)
+    k.bad("physics.T_ratio", fmt_num(ph.T_ratio), "T_ratio = 1 when walls = false");
+
+  const auto& s = c.sampling;
+  if (s.layers < 1 || s.layers > 10000)
+    k.bad("sampling.layers", std::to_string(s.layers), "1 <= layers <= 10000");
+  if (s.blocks < 2)
+    k.bad("sampling.blocks", std::to_string(s.blocks),
+          "blocks >= 2 (error bars need at least two)");
+  if (!(s.warmup_min >= 0)) k.bad("sampling.warmup_min", fmt_num(s.warmup_min), "warmup_min >= 0");
+  if (!(s.warmup_max >= s.warmup_min) || !std::isfinite(s.warmup_max))
+    k.bad("sampling.warmup_max", fmt_num(s.warmup_max),
+          "warmup_max >= warmup_min = " + fmt_num(s.warmup_min));
+  if (!(s.block_time > 0) || !std::isfinite(s.block_time))
+    k.bad("sampling.block_time", fmt_num(s.block_time), "block_time > 0");
+  if (!(s.sample_interval >= 0) || !(s.sample_interval < s.block_time))
+    k.bad("sampling.sample_interval", fmt_num(s.sample_interval),
+          "0 <= sample_interval < block_time = " + fmt_num(s.block_time) + " (0 = method default)");
+
+  // At least kMinPerLayer particles per layer on average, else layer averages are noise.
+  const std::int64_t nmin = static_cast<std::int64_t>(kMinPerLayer) * s.layers;
+  const auto checkN = [&](const char* m, std::int64_t N) {
+    if (N < nmin)
+      k.bad(std::string(m) + ".N", std::to_string(N),
+            "N >= " + std::to_string(nmin) + " (" + std::to_string(kMinPerLayer) +
+                " particles per layer for sampling.layers = " + std::to_string(s.layers) + ")");
+  };
+  checkN("dsmc", c.dsmc.N);
+  checkN("edmd", c.edmd.N);
+  checkN("lammps", c.lammps.N);
+  if (!(c.dsmc.cells_per_mfp > 0) || !std::isfinite(c.dsmc.cells_per_mfp))
+    k.bad("dsmc.cells_per_mfp", fmt_num(c.dsmc.cells_per_mfp), "cells_per_mfp > 0");
+  if (!(c.dsmc.dt_per_tcoll > 0 && c.dsmc.dt_per_tcoll <= 1))
+    k.bad("dsmc.dt_per_tcoll", fmt_num(c.dsmc.dt_per_tcoll), "0 < dt_per_tcoll <= 1");
+  if (!(c.edmd.aspect > 0) || !std::isfinite(c.edmd.aspect))
+    k.bad("edmd.aspect", fmt_num(c.edmd.aspect), "aspect > 0");
+  if (!(c.edmd.t_c >= 0)) k.bad("edmd.t_c", fmt_num(c.edmd.t_c), "t_c >= 0 (0 = method default)");
+  if (!(c.lammps.contact_time >= 0))
+    k.bad("lammps.contact_time", fmt_num(c.lammps.contact_time),
+          "contact_time >= 0 (0 = method default)");
+  if (!(c.lammps.steps_per_contact >= 1))
+    k.bad("lammps.steps_per_contact", fmt_num(c.lammps.steps_per_contact),
+          "steps_per_contact >= 1");
+
+  if (c.expected_class)
+    k.in("expected_class", *c.expected_class, {"XTu", "LTu", "USF", "CTu/XTy", "LTy", "CTy"});
+  if (c.methods.empty()) k.bad("methods", "[]", "at least one of: " + join(method_names()));
+  std::set<std::string> seen_m;
+  for (std::size_t i = 0; i < c.methods.size(); ++i) {
+    k.in("methods", c.methods[i], method_names());
+    if (!seen_m.insert(c.methods[i]).second)
+      k.bad("methods", "\"" + c.methods[i] + "\"", "each method listed once");
+  }
+
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < c.rules.size(); ++i) {
+    const Rule& r = c.rules[i];
+    const std::string rp = "rules[" + std::to_string(i) + "]";
+    Checker kr = k;
+    if (r.id.empty()) kr.bad(rp + ".id", "\"\"", "a non-empty rule id");
+    for (char ch : r.id)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+        kr.bad(rp + ".id", "\"" + r.id + "\"", "letters, digits, '_' or '-'");
+    if (!ids.insert(r.id).second)
+      kr.bad(rp + ".id", "\"" + r.id + "\"", "an id unique within the case");
+    kr.rule_fields(rp, r.quantity, rule_quantities(), r.reference, rule_references(), r.kind,
+                   r.n_sigma, r.tol_abs, r.tol_rel, r.source);
+    if (r.reference == "expected" && !c.expected_class && r.quantity == "class")
+      kr.bad(rp + ".reference", "\"expected\"",
+             "an expected_class in the case for reference \"expected\"");
+    for (const auto& m : r.methods) kr.in(rp + ".methods", m, c.methods);
+  }
+}
+
+}  // namespace detail
+
+Case parse_case(const std::string& toml_text, const std::string& source_name) {
+  detail::Reader r{source_name, {}};
+  const toml::table root = detail::parse_toml(toml_text, source_name);
+  Case c;
+  c.source = source_name;
+  const std::string stem = std::filesystem::path(source_name).stem().string();
+  c.name = stem;
+  r.read(root, "", "name", c.name);
+  if (r.line_of("name") > 0 && !stem.empty() && c.name != stem)
+    r.fail(r.line_of("name"),
+           "name = \"" + c.name + "\", expected \"" + stem + "\" (the case name is the file name)");
+  detail::read_case_body(r, root, "", c, {});
+  detail::check(c, detail::Checker{source_name, &r.lines});
+  return c;
+}
+
+Case load_case(const std::string& path) {
+  return parse_case(detail::read_text(path), path);
+}
+
+void check_case(const Case& c) {
+  detail::check(c, detail::Checker{c.source.empty() ? c.name : c.source, nullptr});
+}
+
+}  // namespace granval::cases

@@ -1,0 +1,361 @@
+// Unit tests of the strict case loader, presets and sweeps (cases/README.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "granval/cases/library.hpp"
+#include "granval/cases/load.hpp"
+
+namespace gc = granval::cases;
+
+namespace {
+
+const std::string kDir = std::string(GRANVAL_SOURCE_DIR) + "/cases";
+
+// A valid case; tests substitute one line to produce each fault.
+const std::string kGood = R"(description = "test"
+expected_class = "CTy"
+methods = ["dsmc"]
+
+[physics]
+d = 3
+alpha = 0.9
+T_ratio = 10.0
+dU = 5.5
+h = 15.0
+
+[sampling]
+layers = 25
+blocks = 16
+
+[dsmc]
+N = 20000
+
+[[rules]]
+id = "class"
+quantity = "class"
+reference = "expected"
+kind = "statistical"
+source = "seed"
+)";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  if (pos == std::string::npos) throw std::logic_error("test text lacks: " + from);
+  return s.replace(pos, from.size(), to);
+}
+
+// The one-line message parse_case throws for the text, or "" if it accepts it.
+std::string error_of(const std::string& text, const std::string& name = "cases/t.toml") {
+  try {
+    gc::parse_case(text, name);
+  } catch (const gc::CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(CaseLoader, AcceptsEveryCommittedCaseFile) {
+  // Every case file in cases/ loads and passes the range checks, and there are the A–F and
+  // sanity cases the presets name (a renamed file would silently drop out of CI otherwise).
+  const auto files = gc::case_files(kDir);
+  ASSERT_GE(files.size(), 9u);
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    const gc::Case c = gc::load_case(f);
+    EXPECT_EQ(c.name, std::filesystem::path(f).stem().string());
+    EXPECT_FALSE(c.rules.empty()) << "a case without rules checks nothing";
+    for (const auto& r : c.rules) EXPECT_FALSE(r.source.empty());
+  }
+  for (const char* n : {"system_A", "system_B", "system_C", "system_D", "system_E", "system_F",
+                        "equilibrium", "homogeneous_cooling", "elastic_fourier"})
+    EXPECT_TRUE(std::filesystem::exists(kDir + "/" + n + ".toml")) << n;
+}
+
+TEST(CaseLoader, SystemsMatchSpecTable) {
+  // Systems A–F carry SPEC §7's physics and seed classes exactly.
+  const struct {
+    const char* name;
+    double dU;
+    const char* cls;
+  } t[] = {{"A", 5.5, "CTy"},   {"B", 10.6, "LTy"}, {"C", 11.3, "CTu/XTy"},
+           {"D", 11.85, "LTu"}, {"E", 14.0, "XTu"}, {"F", 17.0, "XTu"}};
+  for (const auto& s : t) {
+    const gc::Case c = gc::load_case(kDir + "/system_" + s.name + ".toml");
+    EXPECT_EQ(c.physics.d, 3);
+    EXPECT_EQ(c.physics.alpha, 0.9);
+    EXPECT_EQ(c.physics.h, 15.0);
+    EXPECT_EQ(c.physics.T_ratio, 10.0);
+    EXPECT_EQ(c.physics.dU, s.dU) << s.name;
+    ASSERT_TRUE(c.expected_class);
+    EXPECT_EQ(*c.expected_class, s.cls) << s.name;
+    EXPECT_EQ(c.dsmc.N, 200000) << "case files hold the seed's resolution";
+  }
+}
+
+TEST(CaseLoader, ReadsEveryField) {
+  // Values in the file arrive in the struct (not defaults): one of each type.
+  std::string txt = replace(kGood, "h = 15.0", "h = 12.5\nU_mean = 0.25\nsolid_fraction = 0.01");
+  txt = replace(txt, "blocks = 16",
+                "blocks = 7\nblock_time = 33.0\nwarmup_min = 11\nwarmup_max = 99");
+  txt = replace(txt, "N = 20000", "N = 2e4\ncells_per_mfp = 4\ndt_per_tcoll = 0.1");
+  txt +=
+      "n_sigma = 3.5\ntol_abs = 0.1\ntol_rel = 0.2\nknown_deviation = true\nmethods = [\"dsmc\"]\n";
+  const gc::Case c = gc::parse_case(txt, "x/t.toml");
+  EXPECT_EQ(c.name, "t");
+  EXPECT_EQ(c.source, "x/t.toml");
+  EXPECT_EQ(c.physics.h, 12.5);
+  EXPECT_EQ(c.physics.U_mean, 0.25);
+  EXPECT_EQ(c.physics.solid_fraction, 0.01);
+  EXPECT_EQ(c.sampling.blocks, 7);
+  EXPECT_EQ(c.sampling.block_time, 33.0);
+  EXPECT_EQ(c.sampling.warmup_min, 11.0);
+  EXPECT_EQ(c.sampling.warmup_max, 99.0);
+  EXPECT_EQ(c.dsmc.N, 20000);
+  EXPECT_EQ(c.dsmc.cells_per_mfp, 4.0);
+  EXPECT_EQ(c.dsmc.dt_per_tcoll, 0.1);
+  ASSERT_EQ(c.rules.size(), 1u);
+  EXPECT_EQ(c.rules[0].n_sigma, 3.5);
+  EXPECT_EQ(c.rules[0].tol_abs, 0.1);
+  EXPECT_EQ(c.rules[0].tol_rel, 0.2);
+  EXPECT_TRUE(c.rules[0].known_deviation);
+  EXPECT_EQ(c.rules[0].methods, std::vector<std::string>{"dsmc"});
+}
+
+TEST(CaseLoader, RangeErrorNamesFileLineKeyValueAndRange) {
+  // STYLE §3's example message, exactly: file:line, key, value, allowed range.
+  EXPECT_EQ(error_of(replace(kGood, "alpha = 0.9", "alpha = 1.3"), "cases/system_A.toml"),
+            "cases/system_A.toml:7: physics.alpha = 1.3, expected 0 < alpha <= 1");
+  EXPECT_EQ(error_of(replace(kGood, "alpha = 0.9", "alpha = 0")),
+            "cases/t.toml:7: physics.alpha = 0, expected 0 < alpha <= 1");
+}
+
+TEST(CaseLoader, EveryRangeErrorByMessage) {
+  // Each out-of-range value gets its own message naming the key and the allowed range.
+  const struct {
+    const char *from, *to, *msg;
+  } t[] = {
+      {"d = 3", "d = 4", "cases/t.toml:6: physics.d = 4, expected d = 2 or d = 3"},
+      {"T_ratio = 10.0", "T_ratio = 0",
+       "cases/t.toml:8: physics.T_ratio = 0, expected T_ratio > 0"},
+      {"T_ratio = 10.0", "T_ratio = -2", "physics.T_ratio = -2, expected T_ratio > 0"},
+      {"h = 15.0", "h = 0", "cases/t.toml:10: physics.h = 0, expected h > 0"},
+      {"h = 15.0", "h = -1", "physics.h = -1, expected h > 0"},
+      {"dU = 5.5", "dU = -1", "physics.dU = -1, expected dU >= 0"},
+      {"h = 15.0", "h = 15.0\nsolid_fraction = 0.7",
+       "physics.solid_fraction = 0.7, expected 0 < solid_fraction < 0.5"},
+      {"h = 15.0", "h = 15.0\nwalls = false",
+       "physics.dU = 5.5, expected dU = 0 when walls = false"},
+      {"blocks = 16", "blocks = 1", "cases/t.toml:14: sampling.blocks = 1, expected blocks >= 2"},
+      {"layers = 25", "layers = 0", "sampling.layers = 0, expected 1 <= layers <= 10000"},
+      {"blocks = 16", "blocks = 16\nblock_time = 0",
+       "sampling.block_time = 0, expected block_time > 0"},
+      {"blocks = 16", "blocks = 16\nwarmup_min = 5\nwarmup_max = 4",
+       "sampling.warmup_max = 4, expected warmup_max >= warmup_min = 5"},
+      {"N = 20000", "N = 100",
+       "cases/t.toml:17: dsmc.N = 100, expected N >= 250 (10 particles per layer for "
+       "sampling.layers = 25)"},
+      {"N = 20000", "N = 20000\ndt_per_tcoll = 2",
+       "dsmc.dt_per_tcoll = 2, expected 0 < dt_per_tcoll <= 1"},
+      {"N = 20000", "N = 20000\ncells_per_mfp = 0",
+       "dsmc.cells_per_mfp = 0, expected cells_per_mfp > 0"},
+      {"expected_class = \"CTy\"", "expected_class = \"CTX\"",
+       "cases/t.toml:2: expected_class = \"CTX\", expected one of: XTu, LTu, USF, CTu/XTy, LTy, "
+       "CTy"},
+      {"methods = [\"dsmc\"]", "methods = [\"dsmx\"]",
+       "cases/t.toml:3: methods = \"dsmx\", expected one of: dsmc, edmd, lammps"},
+      {"methods = [\"dsmc\"]", "methods = []",
+       "methods = [], expected at least one of: dsmc, edmd, lammps"},
+      {"quantity = \"class\"", "quantity = \"klass\"",
+       "cases/t.toml:21: rules[0].quantity = \"klass\", expected one of: class, gamma_sign"},
+      {"reference = \"expected\"", "reference = \"seed\"",
+       "rules[0].reference = \"seed\", expected one of: expected, grad, ns, baseline, exact"},
+      {"kind = \"statistical\"", "kind = \"guess\"",
+       "rules[0].kind = \"guess\", expected one of: statistical, discretization, regression, "
+       "theory-limitation"},
+      {"source = \"seed\"", "source = \"\"",
+       "rules[0].source = \"\", expected a non-empty source for the tolerance"},
+      {"source = \"seed\"", "source = \"seed\"\nn_sigma = -1",
+       "rules[0].n_sigma = -1, expected 0 <= n_sigma"},
+      {"source = \"seed\"", "source = \"seed\"\ntol_rel = -0.1",
+       "rules[0].tol_rel = -0.1, expected 0 <= tol_rel"},
+      {"source = \"seed\"", "source = \"seed\"\ntol_abs = -0.1",
+       "rules[0].tol_abs = -0.1, expected 0 <= tol_abs"},
+      {"source = \"seed\"", "source = \"seed\"\nmethods = [\"edmd\"]",
+       "rules[0].methods = \"edmd\", expected one of: dsmc"},
+      {"id = \"class\"", "id = \"a b\"", "rules[0].id = \"a b\", expected letters, digits"},
+  };
+  for (const auto& c : t) {
+    SCOPED_TRACE(c.to);
+    const std::string e = error_of(replace(kGood, c.from, c.to));
+    EXPECT_NE(e.find(c.msg), std::string::npos) << "got: " << e;
+  }
+}
+
+TEST(CaseLoader, DuplicateRuleIdIsAnError) {
+  // Rule ids name ctest tests and baseline entries: they must be unique within a case.
+  const std::string two = kGood +
+                          "\n[[rules]]\nid = \"class\"\nquantity = \"gamma\"\n"
+                          "reference = \"grad\"\nkind = \"statistical\"\nsource = \"s\"\n";
+  EXPECT_EQ(error_of(two),
+            "cases/t.toml:27: rules[1].id = \"class\", expected an id unique within the case");
+}
+
+TEST(CaseLoader, UnknownKeyListsValidOnes) {
+  // A misspelt key is an error (not silently ignored) that lists the valid keys (STYLE §3).
+  EXPECT_EQ(error_of(replace(kGood, "alpha = 0.9", "alpha = 0.9\nalpah = 0.9")),
+            "cases/t.toml:8: unknown key physics.alpah, expected one of: d, alpha, T_ratio, dU, "
+            "U_mean, h, walls, solid_fraction");
+  EXPECT_EQ(error_of("colour = 1\n" + kGood)
+                .rfind("cases/t.toml:1: unknown key colour, expected one of: name, description", 0),
+            0u);
+  EXPECT_NE(
+      error_of(replace(kGood, "N = 20000", "N = 20000\nparticles = 3"))
+          .find("unknown key dsmc.particles, expected one of: N, cells_per_mfp, dt_per_tcoll"),
+      std::string::npos);
+  EXPECT_NE(error_of(kGood + "tolerance = 3\n")
+                .find("unknown key rules[0].tolerance, expected one of: id, quantity"),
+            std::string::npos);
+}
+
+TEST(CaseLoader, WrongTypeNamesExpectedType) {
+  // A value of the wrong TOML type is reported with its value and the expected type.
+  EXPECT_EQ(error_of(replace(kGood, "alpha = 0.9", "alpha = \"0.9\"")),
+            "cases/t.toml:7: physics.alpha = \"0.9\", expected a number");
+  EXPECT_EQ(error_of(replace(kGood, "layers = 25", "layers = 2.5")),
+            "cases/t.toml:13: sampling.layers = 2.5, expected an integer");
+  EXPECT_EQ(error_of(replace(kGood, "methods = [\"dsmc\"]", "methods = \"dsmc\"")),
+            "cases/t.toml:3: methods = \"dsmc\", expected an array of strings");
+  EXPECT_EQ(error_of("dsmc = 3\n" + replace(kGood, "[dsmc]\nN = 20000", "")),
+            "cases/t.toml:1: dsmc = 3, expected a table [dsmc]");
+  EXPECT_NE(error_of(kGood + "known_deviation = 1\n")
+                .find("rules[0].known_deviation = 1, expected true or false"),
+            std::string::npos);
+}
+
+TEST(CaseLoader, NameMustMatchFileAndSyntaxErrorsHaveLines) {
+  // The case name is its file name (ctest and baselines are keyed by it); TOML syntax errors
+  // carry the line; a missing file names the path.
+  EXPECT_EQ(error_of("name = \"other\"\n" + kGood, "cases/t.toml"),
+            "cases/t.toml:1: name = \"other\", expected \"t\" (the case name is the file name)");
+  EXPECT_EQ(error_of("description = \"x\"\n[physics\n").rfind("cases/t.toml:2: ", 0), 0u);
+  try {
+    gc::load_case("/nonexistent/x.toml");
+    FAIL() << "no error";
+  } catch (const gc::CaseError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/x.toml: cannot open case file (missing or unreadable)");
+  }
+}
+
+TEST(CaseLoader, CheckCaseOnCodeBuiltCase) {
+  // Cases built in code get the same range checks, naming the case instead of a file line.
+  gc::Case c;
+  c.name = "mine";
+  EXPECT_NO_THROW(gc::check_case(c));
+  c.physics.alpha = 1.3;
+  try {
+    gc::check_case(c);
+    FAIL() << "no error";
+  } catch (const gc::CaseError& e) {
+    EXPECT_STREQ(e.what(), "mine: physics.alpha = 1.3, expected 0 < alpha <= 1");
+  }
+}
+
+TEST(Presets, ScaleResolutionAsDocumented) {
+  // README: N -> max(N_min, round(N * N_scale)) for every method, blocks replaced, block and
+  // warm-up times scaled; release keeps the seed's N = 2e5.
+  const auto presets = gc::load_presets(kDir + "/presets.toml");
+  const gc::Case a = gc::load_case(kDir + "/system_A.toml");
+  const gc::Preset ci = gc::find_preset(presets, "ci");
+  const gc::Case s = gc::apply_preset(a, ci);
+  EXPECT_EQ(s.dsmc.N, std::max<std::int64_t>(ci.N_min, std::llround(a.dsmc.N * ci.N_scale)));
+  EXPECT_EQ(s.edmd.N, std::max<std::int64_t>(ci.N_min, std::llround(a.edmd.N * ci.N_scale)));
+  ASSERT_TRUE(ci.blocks);
+  EXPECT_EQ(s.sampling.blocks, *ci.blocks);
+  EXPECT_DOUBLE_EQ(s.sampling.block_time, a.sampling.block_time * ci.block_time_scale);
+  EXPECT_DOUBLE_EQ(s.sampling.warmup_max, a.sampling.warmup_max * ci.warmup_scale);
+  EXPECT_LT(s.dsmc.N, a.dsmc.N);
+  EXPECT_EQ(s.methods, std::vector<std::string>{"dsmc"}) << "ci runs DSMC only";
+  for (const auto& r : s.rules) EXPECT_TRUE(r.methods.empty() || r.methods[0] == "dsmc");
+  const gc::Case rel = gc::apply_preset(a, gc::find_preset(presets, "release"));
+  EXPECT_EQ(rel.dsmc.N, 200000);
+  EXPECT_EQ(rel.sampling.blocks, a.sampling.blocks);
+  EXPECT_EQ(rel.methods, a.methods);
+  for (const char* n : {"ci", "default", "release"}) EXPECT_NO_THROW(gc::find_preset(presets, n));
+}
+
+TEST(Presets, UnknownPresetAndBadScaleAreErrors) {
+  // Unknown preset names list the valid ones; a preset that would break a case's range says so.
+  const auto presets = gc::load_presets(kDir + "/presets.toml");
+  try {
+    gc::find_preset(presets, "fast");
+    FAIL();
+  } catch (const gc::CaseError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("unknown preset \"fast\", expected one of: ", 0), 0u);
+  }
+  gc::Preset tiny;
+  tiny.name = "tiny";
+  tiny.N_scale = 1e-4;
+  const gc::Case a = gc::load_case(kDir + "/system_A.toml");
+  try {
+    gc::apply_preset(a, tiny);
+    FAIL();
+  } catch (const gc::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("dsmc.N = 20, expected N >= 250"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("(after preset tiny)"), std::string::npos);
+  }
+}
+
+TEST(Sweeps, LoadCommittedSweeps) {
+  // Every sweep file loads; named members exist as case files; grids expand to one member per
+  // combination with its own name.
+  const auto files = gc::sweep_files(kDir);
+  ASSERT_GE(files.size(), 3u);
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    const gc::Sweep s = gc::load_sweep(f);
+    EXPECT_FALSE(s.rules.empty());
+    for (const auto& m : s.members)
+      EXPECT_TRUE(std::filesystem::exists(kDir + "/" + m + ".toml")) << m;
+  }
+  const gc::Sweep g = gc::load_sweep(kDir + "/sweeps/sweep_a09.toml");
+  ASSERT_EQ(g.grid_cases.size(), 80u);
+  EXPECT_EQ(g.grid_cases[0].name, "sweep_a09-a0.9-T2.5-dU2");
+  EXPECT_EQ(g.grid_cases[0].physics.T_ratio, 2.5);
+  EXPECT_EQ(g.grid_cases.back().physics.dU, 20.0);
+  EXPECT_FALSE(g.grid_cases[0].rules.empty());
+}
+
+TEST(Sweeps, GridValueOutOfRangeNamesGridLine) {
+  // A grid value out of range is reported at the [grid] line that set it.
+  const std::string p = std::string(GRANVAL_BINARY_DIR) + "/bad_sweep.toml";
+  {
+    std::ofstream o(p);
+    o << "[base]\n[base.physics]\nd = 3\n[grid]\nalpha = [0.9, 1.5]\n[[rules]]\nid = \"t\"\n"
+         "quantity = \"eta_trend\"\nreference = \"sign\"\nkind = \"statistical\"\nsource = \"s\"\n";
+  }
+  try {
+    gc::load_sweep(p);
+    FAIL();
+  } catch (const gc::CaseError& e) {
+    EXPECT_EQ(std::string(e.what()), p + ":5: physics.alpha = 1.5, expected 0 < alpha <= 1");
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(Glob, MatchesWholeNames) {
+  // --cases and presets select by shell-style globs on whole names.
+  EXPECT_TRUE(gc::glob_match("system_*", "system_A"));
+  EXPECT_TRUE(gc::glob_match("*", "x"));
+  EXPECT_TRUE(gc::glob_match("system_?", "system_F"));
+  EXPECT_FALSE(gc::glob_match("system_?", "system_AB"));
+  EXPECT_FALSE(gc::glob_match("system", "system_A"));
+  EXPECT_TRUE(gc::glob_match("*_A", "system_A"));
+  EXPECT_FALSE(gc::glob_match("*_B", "system_A"));
+}
