@@ -9,13 +9,13 @@
 namespace granval::theory {
 
 // α-dependent collision integrals (SPEC §3).
-double zeta_star(double alpha, int d);   // ζ*
-double beta1(double alpha, int d);       // β1
-double beta2(double alpha, int d);       // β2
+double zeta_star(double alpha, int d);  // ζ*
+double beta1(double alpha, int d);      // β1
+double beta2(double alpha, int d);      // β2
 
 struct NSCoefficients {
   double zeta, beta1, beta2;
-  double eta, kappa, mu, lambda;         // η*_NS, κ*_NS, μ*_NS, λ*_NS = κ* − μ*
+  double eta, kappa, mu, lambda;  // η*_NS, κ*_NS, μ*_NS, λ*_NS = κ* − μ*
 };
 NSCoefficients ns_coefficients(double alpha, int d);
 double gamma_ns(double alpha, double a, int d);  // γ_NS(α, a), linear in a²
@@ -25,25 +25,53 @@ struct GradSolution {
   double gamma = 0, eta = 0, lambda = 0, theta_x = 0, theta_y = 0, phi = 0;
 };
 struct GradResult {
-  bool physical = false;      // false: a ≥ a_Δ or no real root; `why` says which
-  std::string why;            // empty when physical
-  GradSolution sol;           // meaningful only when physical
+  bool physical = false;  // false: a ≥ a_Δ or no real root; `why` says which
+  std::string why;        // empty when physical
+  GradSolution sol;       // meaningful only when physical
 };
 GradResult grad(double alpha, double a, int d);
 // Residuals of [B.4]…[B.8] and of [G.γ] at a solution (for tests and diagnostics).
-struct GradResiduals { double b4, b5, b6, b7, b8, g_gamma; };
+// (theory: each residual is |Σ terms − rhs| / (Σ|terms| + |rhs|), i.e. relative to its terms.)
+struct GradResiduals {
+  double b4, b5, b6, b7, b8, g_gamma;
+};
 GradResiduals grad_residuals(double alpha, double a, int d, const GradSolution& s);
 
 // Closed forms and the phase diagram (SPEC §4).
-double a_LTu(double alpha, int d);               // γ = 0
-double a_Delta(double alpha, int d);             // edge of Grad's physical range
-double gamma0(double alpha, int d);              // γ(α, a → 0)
-GradSolution grad_a0(double alpha, int d);       // a → 0 limit; phi holds φ*/a
-double dT_LTy(double alpha, double a, int d);    // 2 sqrt(|γ|) for γ < 0, else 0
-double dT_LTy_max(double alpha, int d);          // 2 sqrt(|γ(α, 0)|)
+double a_LTu(double alpha, int d);             // γ = 0
+double a_Delta(double alpha, int d);           // edge of Grad's physical range
+double gamma0(double alpha, int d);            // γ(α, a → 0)
+GradSolution grad_a0(double alpha, int d);     // a → 0 limit; phi holds φ*/a
+double dT_LTy(double alpha, double a, int d);  // 2 sqrt(|γ|) for γ < 0, else 0
+double dT_LTy_max(double alpha, int d);        // 2 sqrt(|γ(α, 0)|)
 // a_LTy(α, δT*) solves γ(α, a) = −δT*²/4 on [0, a_LTu]; nullopt if δT* > dT_LTy_max(α).
 std::optional<double> a_LTy(double alpha, double dT, int d);
 // Largest α at which LTy exists for δT* (dT_LTy_max(α) = δT*); nullopt if none in (0, 1).
 std::optional<double> alpha_max_LTy(double dT, int d);
+
+// --- Additions by the theory module (additive; the lead's signatures above are unchanged) ---
+
+// Transport-coefficient factors of SPEC §2 used by the NS convention (c_η, c_λ); Grad's
+// convention is c_η = 1, c_λ/c_η = 1. Throws std::invalid_argument unless d is 2 or 3.
+struct Convention {
+  double c_eta, c_lambda;
+};
+Convention ns_convention(int d);
+
+// [G.γ] multiplied by Δ(γ): Q2 γ² + Q1 γ + Q0 = 0 (coefficients derived by elimination of
+// [B.4–B.8], theory/README.md). Q2 does not depend on a; Q1 is linear and Q0 quadratic in a².
+struct GradQuadratic {
+  double q2, q1, q0;
+};
+GradQuadratic grad_quadratic(double alpha, double a, int d);
+// Common denominator Δ(γ) of η*(γ) and λ*(γ) (quadratic in γ; Δ > 0 on the physical branch).
+double grad_Delta(double alpha, double a, double gamma, int d);
+// Solution of the linear system [B.4–B.8] at given γ (any γ, not only the root of [G.γ]).
+// Solved for ψ = φ*/a (so nonsingular at a = 0); the returned phi is φ* = aψ.
+GradSolution grad_linear(double alpha, double a, double gamma, int d);
+// Smallest a at which the two roots of [G.γ] meet and become complex (+inf if never).
+double a_complex(double alpha, int d);
+// α at which dT_LTy_max(α) is largest (it rises from α → 0, then falls to 0 at α = 1).
+double alpha_peak_LTy(int d);
 
 }  // namespace granval::theory
