@@ -97,6 +97,11 @@ void LayerSampler::end_block(double duration, int b, LayerProfiles& out) {
                              n * m_ * (zz - uz * uz), n * m_ * (xy - ux * uy),
                              n * m_ * (xz - ux * uz), n * m_ * (yz - uy * uz)};
       T = (kin[0] + kin[1] + kin[2]) / (d_ * n);
+      // Collisional energy is accumulated in the lab frame (sampler.hpp); the peculiar heat
+      // flux of SPEC §2 is q_j = (lab flux)_j − u_i P^c_ij, since a transfer of energy X and
+      // momentum dp in the lab frame carries X − u·dp relative to the local flow.
+      const double Pc[3][3] = {{P[0], P[3], P[4]}, {P[3], P[1], P[5]}, {P[4], P[5], P[2]}};
+      for (int j = 0; j < 3; ++j) q[j] -= ux * Pc[0][j] + uy * Pc[1][j] + uz * Pc[2][j];
       for (int i = 0; i < 6; ++i) P[i] += kin[i];
       // SPEC §2: q = (m/2) n ⟨V² V⟩ with V = v − u, expanded in raw moments:
       // ⟨V²V_i⟩ = ⟨v²v_i⟩ − u_i⟨v²⟩ − 2 u_j⟨v_j v_i⟩ + 2 u_i u².

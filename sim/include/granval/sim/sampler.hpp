@@ -29,6 +29,9 @@ class LayerSampler {
   // MD/DEM collisional transfer: particle 1 at y1 gives momentum dp and energy dE to particle
   // 2 at y1 + r12.y (r12 = r2 − r1). Adds dp_i r12_j to P_ij and dE r12_j to q_j, shared among
   // the layers the segment crosses in proportion to its length in each.
+  // dE is the lab-frame energy carried from 1 to 2, (ΔE2 − ΔE1)/2 for an inelastic pair (the
+  // dissipated part is lost at the contact and carries no flux); end_block converts it to the
+  // peculiar heat flux by subtracting u_i P^c_ij with the layer's mean velocity.
   void add_collisional(double y1, const Vec3& r12, const Vec3& dp, double dE);
 
   // Closes the block: duration = simulated time the block covered. Writes block `b` of `out`

@@ -1,0 +1,493 @@
+// The EDMD event engine (see edmd.hpp for the scheme and sim/edmd/README.md for the physics).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "granval/sim/edmd.hpp"
+
+namespace granval::sim {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+std::string_view edmd_event_name(EdmdEventKind k) {
+  switch (k) {
+    case EdmdEventKind::collision:
+      return "collision";
+    case EdmdEventKind::cell_crossing:
+      return "cell_crossing";
+    case EdmdEventKind::wall:
+      return "wall";
+    case EdmdEventKind::none:
+      return "none";
+  }
+  return "?";
+}
+
+EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<Vec3> v, Rng* rng)
+    : cfg_(cfg), rng_(rng) {
+  if (r.size() != v.size()) throw std::invalid_argument("edmd: positions and velocities differ");
+  if (cfg.d != 2 && cfg.d != 3) throw std::invalid_argument("edmd: d must be 2 or 3");
+  if (!(cfg.alpha > 0.0 && cfg.alpha <= 1.0))
+    throw std::invalid_argument("edmd: alpha = " + std::to_string(cfg.alpha) +
+                                ", expected 0 < alpha <= 1");
+  if (cfg.walls && rng == nullptr) throw std::invalid_argument("edmd: walls need an Rng");
+  const std::size_t N = r.size();
+  L_[0] = cfg.Lx;
+  L_[1] = cfg.Ly;
+  L_[2] = cfg.d == 3 ? cfg.Lz : 1.0;
+  lo_[0] = 0.0;
+  lo_[1] = -0.5 * cfg.Ly;
+  lo_[2] = 0.0;
+  // Cell size: aim at `cell_occupancy` particles per cell, never below σ (so that contacts
+  // are between neighbouring cells), at least 3 cells along each periodic axis (so that the
+  // 3^d neighbour cells are distinct and the minimum image is unique).
+  double vol = L_[0] * L_[1] * (cfg.d == 3 ? L_[2] : 1.0);
+  const double n = N > 0 ? static_cast<double>(N) / vol : 1.0;
+  const double w_target =
+      std::max(cfg.sigma, std::pow(std::max(cfg.cell_occupancy, 1e-3) / n, 1.0 / cfg.d));
+  for (int a = 0; a < 3; ++a) {
+    if (a == 2 && cfg.d == 2) {
+      nc_[a] = 1;
+      w_[a] = 1.0;
+      continue;
+    }
+    const bool periodic = a != 1 || !cfg.walls;
+    const int n_max = static_cast<int>(std::floor(L_[a] / cfg.sigma));
+    int na = std::min(std::max(1, static_cast<int>(std::floor(L_[a] / w_target))), n_max);
+    if (periodic) {
+      if (n_max < 3)
+        throw std::invalid_argument("edmd: box side " + std::to_string(L_[a]) +
+                                    " is shorter than 3 sigma = " + std::to_string(3 * cfg.sigma));
+      na = std::max(na, 3);
+    }
+    nc_[a] = std::max(na, 1);
+    w_[a] = L_[a] / nc_[a];
+  }
+  head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
+  p_.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    Particle& q = p_[i];
+    q.r = r[i];
+    q.v = v[i];
+    if (cfg.d == 2) q.r.z = q.v.z = 0.0;
+    double* x = &q.r.x;
+    for (int a = 0; a < cfg.d; ++a) {
+      const bool periodic = a != 1 || !cfg.walls;
+      if (periodic) {
+        x[a] -= L_[a] * std::floor((x[a] - lo_[a]) / L_[a]);
+      } else if (x[a] < lo_[a] || x[a] > lo_[a] + L_[a]) {
+        throw std::invalid_argument("edmd: particle " + std::to_string(i) + " outside the walls");
+      }
+      q.c[a] = std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / w_[a])), 0, nc_[a] - 1);
+    }
+    cell_insert(static_cast<int>(i));
+  }
+  if (max_overlap() > 1e-12 * cfg.sigma)
+    throw std::invalid_argument("edmd: initial configuration has overlapping particles");
+  ev_.assign(N, Event{});
+  cand_.assign(N, Event{});
+  heap_.resize(N);
+  pos_.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    heap_[i] = {kInf, static_cast<int>(i)};
+    pos_[i] = static_cast<int>(i);
+  }
+  for (std::size_t i = 0; i < N; ++i) predict_full(static_cast<int>(i));
+}
+
+void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, double u_lo,
+                              double u_hi, Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v) {
+  // Random sequential insertion with a σ-sized hash grid (cheap at the dilute densities this
+  // code is for; gives up above ~30% of the random-close-packing fraction).
+  const int d = cfg.d;
+  const double L[3] = {cfg.Lx, cfg.Ly, d == 3 ? cfg.Lz : 1.0};
+  int n[3];
+  for (int a = 0; a < 3; ++a)
+    n[a] = (a == 2 && d == 2) ? 1 : std::max(1, static_cast<int>(std::floor(L[a] / cfg.sigma)));
+  std::vector<std::vector<int>> grid(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+  auto cell = [&](const Vec3& p, int a) {
+    const double x = a == 0 ? p.x : a == 1 ? p.y + 0.5 * L[1] : p.z;
+    return std::clamp(static_cast<int>(std::floor(x / L[a] * n[a])), 0, n[a] - 1);
+  };
+  auto image = [&](double x, int a) {
+    const bool periodic = a != 1 || !cfg.walls;
+    if (!periodic) return x;
+    return x - L[a] * std::round(x / L[a]);
+  };
+  r.clear();
+  v.clear();
+  std::int64_t tries = 0;
+  while (static_cast<std::int64_t>(r.size()) < N) {
+    if (++tries > 1000 * N + 1000)
+      throw std::runtime_error("edmd: could not place the particles without overlap");
+    Vec3 p{cfg.Lx * rng.uniform(), cfg.Ly * (rng.uniform() - 0.5),
+           d == 3 ? cfg.Lz * rng.uniform() : 0.0};
+    const int c[3] = {cell(p, 0), cell(p, 1), d == 3 ? cell(p, 2) : 0};
+    bool ok = true;
+    for (int dx = -1; dx <= 1 && ok; ++dx)
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dz = (d == 3 ? -1 : 0); dz <= (d == 3 ? 1 : 0) && ok; ++dz) {
+          int cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          bool skip = false;
+          for (int a = 0; a < 3; ++a) {
+            if (cc[a] < 0 || cc[a] >= n[a]) {
+              if (a == 1 && cfg.walls) skip = true;
+              cc[a] = (cc[a] + n[a]) % n[a];
+            }
+          }
+          if (skip) continue;
+          for (int j : grid[(static_cast<std::size_t>(cc[0]) * n[1] + cc[1]) * n[2] + cc[2]]) {
+            const Vec3 q = r[j];
+            const double ddx = image(q.x - p.x, 0), ddy = image(q.y - p.y, 1),
+                         ddz = d == 3 ? image(q.z - p.z, 2) : 0.0;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cfg.sigma * cfg.sigma) ok = false;
+          }
+        }
+    if (!ok) continue;
+    grid[(static_cast<std::size_t>(c[0]) * n[1] + c[1]) * n[2] + c[2]].push_back(
+        static_cast<int>(r.size()));
+    r.push_back(p);
+  }
+  const double s = std::sqrt(T);
+  Vec3 mean;
+  for (const Vec3& p : r) {
+    const double f = (p.y + 0.5 * cfg.Ly) / cfg.Ly;
+    Vec3 w{u_lo + (u_hi - u_lo) * f + s * rng.normal(), s * rng.normal(),
+           d == 3 ? s * rng.normal() : 0.0};
+    v.push_back(w);
+    mean += w;
+  }
+  if (!cfg.walls && N > 0) {  // homogeneous state: zero total momentum
+    mean *= 1.0 / static_cast<double>(N);
+    for (Vec3& w : v) w -= mean;
+  }
+}
+
+// ---- the event loop -----------------------------------------------------------------------
+
+void EdmdSystem::run_until(double t) {
+  while (!heap_.empty() && heap_[0].t < t) {
+    const int i = heap_[0].id;
+    switch (ev_[i].kind) {
+      case EdmdEventKind::collision:
+        on_collision(i);
+        break;
+      case EdmdEventKind::cell_crossing:
+        on_cell_crossing(i);
+        break;
+      case EdmdEventKind::wall:
+        on_wall(i);
+        break;
+      case EdmdEventKind::none:
+        throw std::logic_error("edmd: event of kind none scheduled");
+    }
+  }
+  now_ = std::max(now_, t);
+  for (std::size_t i = 0; i < p_.size(); ++i) advance(static_cast<int>(i), now_);
+}
+
+void EdmdSystem::on_collision(int i) {
+  const Event e = ev_[i];
+  const int j = e.partner;
+  now_ = e.t;
+  if (p_[j].count != e.partner_count) {  // j has changed course since the prediction
+    ++cnt_.stale;
+    predict_full(i);
+    return;
+  }
+  advance(i, now_);
+  advance(j, now_);
+  Particle& a = p_[i];
+  Particle& b = p_[j];
+  const Vec3 r12 = min_image(b.r - a.r);
+  const Vec3 n = r12 * (1.0 / norm(r12));  // σ̂, from 1 (= i) to 2 (= j)
+  const double gn = dot(n, a.v - b.v);     // σ̂·g > 0 for an approaching pair (SPEC §1)
+  if (gn > 0.0) {
+    double alpha = cfg_.alpha;
+    if (cfg_.tc_model && alpha < 1.0 &&
+        (now_ - a.t_last < cfg_.t_c || now_ - b.t_last < cfg_.t_c)) {
+      alpha = 1.0;  // TC model: recently collided partners collide elastically
+      ++cnt_.tc_activations;
+    }
+    // SPEC §1: v1' = v1 − ½(1+α)(σ̂·g)σ̂, v2' = v2 + ½(1+α)(σ̂·g)σ̂.
+    const Vec3 dv = n * (0.5 * (1.0 + alpha) * gn);
+    const double e1 = norm2(a.v), e2 = norm2(b.v);
+    a.v -= dv;
+    b.v += dv;
+    if (sampler_) {
+      // Momentum dp = m Δv2 goes from 1 to 2 across r12; energy (ΔE2 − ΔE1)/2 likewise (the
+      // dissipated energy is lost at the midpoint and carries no flux). See sampler.hpp.
+      const double dE = 0.25 * ((norm2(b.v) - e2) - (norm2(a.v) - e1));
+      sampler_->add_collision(a.r.y + 0.5 * r12.y);
+      sampler_->add_collisional(a.r.y, r12, dv, dE);
+    }
+    a.t_last = b.t_last = now_;
+    ++cnt_.collisions;
+  }
+  ++a.count;
+  ++b.count;
+  predict_full(i);
+  predict_full(j);
+}
+
+void EdmdSystem::on_cell_crossing(int i) {
+  const Event e = ev_[i];
+  now_ = e.t;
+  advance(i, now_);
+  const int axis = e.partner >> 1;
+  const int dir = (e.partner & 1) ? +1 : -1;
+  Particle& q = p_[i];
+  cell_remove(i);
+  int c = q.c[axis] + dir;
+  if (c == nc_[axis]) c = 0;  // periodic wrap
+  if (c < 0) c = nc_[axis] - 1;
+  q.c[axis] = c;
+  // Put the particle exactly on the face it crossed (removes round-off drift from the cells).
+  (&q.r.x)[axis] = lo_[axis] + (dir > 0 ? c : c + 1) * w_[axis];
+  cell_insert(i);
+  ++cnt_.crossings;
+  predict_after_crossing(i, axis, dir);
+}
+
+void EdmdSystem::on_wall(int i) {
+  const Event e = ev_[i];
+  now_ = e.t;
+  advance(i, now_);
+  Particle& q = p_[i];
+  const bool upper = e.partner > 0;
+  q.r.y = upper ? lo_[1] + L_[1] : lo_[1];  // centre on the wall (SPEC §1 walls at ±h/2)
+  q.v = upper ? cfg_.wall_hi.reflect(q.v, *rng_, tally_hi_)
+              : cfg_.wall_lo.reflect(q.v, *rng_, tally_lo_);
+  ++q.count;
+  ++cnt_.wall_hits;
+  predict_full(i);
+}
+
+// ---- prediction ---------------------------------------------------------------------------
+
+Vec3 EdmdSystem::min_image(Vec3 dr) const {
+  if (dr.x > 0.5 * L_[0])
+    dr.x -= L_[0];
+  else if (dr.x < -0.5 * L_[0])
+    dr.x += L_[0];
+  if (!cfg_.walls) {
+    if (dr.y > 0.5 * L_[1])
+      dr.y -= L_[1];
+    else if (dr.y < -0.5 * L_[1])
+      dr.y += L_[1];
+  }
+  if (cfg_.d == 3) {
+    if (dr.z > 0.5 * L_[2])
+      dr.z -= L_[2];
+    else if (dr.z < -0.5 * L_[2])
+      dr.z += L_[2];
+  }
+  return dr;
+}
+
+double EdmdSystem::pair_time(int i, int j) const {
+  const Particle& a = p_[i];
+  const Particle& b = p_[j];
+  const Vec3 dv = b.v - a.v;
+  const Vec3 dr = min_image((b.r + b.v * (now_ - b.t)) - (a.r + a.v * (now_ - a.t)));
+  const double bb = dot(dr, dv);
+  if (bb >= 0.0) return kInf;  // receding
+  const double s2 = cfg_.sigma * cfg_.sigma;
+  const double dr2 = norm2(dr) - s2;
+  const double dv2 = norm2(dv);
+  const double disc = bb * bb - dv2 * dr2;
+  if (disc < 0.0) return kInf;  // misses
+  if (dr2 <= 0.0) return now_;  // in contact (round-off) and approaching: collide now
+  return now_ + dr2 / (-bb + std::sqrt(disc));  // smaller root, cancellation-free form
+}
+
+void EdmdSystem::scan_cell(int i, int cell, Event& best) const {
+  for (int j = head_[cell]; j >= 0; j = p_[j].next) {
+    if (j == i) continue;
+    const double t = pair_time(i, j);
+    if (t < best.t) best = {t, j, p_[j].count, EdmdEventKind::collision};
+  }
+}
+
+void EdmdSystem::predict_full(int i) {
+  Event best;
+  const int* c = p_[i].c;
+  const int zr = cfg_.d == 3 ? 1 : 0;
+  for (int dx = -1; dx <= 1; ++dx) {
+    int cx = c[0] + dx;
+    cx = cx < 0 ? cx + nc_[0] : cx >= nc_[0] ? cx - nc_[0] : cx;
+    for (int dy = -1; dy <= 1; ++dy) {
+      int cy = c[1] + dy;
+      if (cy < 0 || cy >= nc_[1]) {
+        if (cfg_.walls || nc_[1] < 3) continue;
+        cy = cy < 0 ? cy + nc_[1] : cy - nc_[1];
+      }
+      for (int dz = -zr; dz <= zr; ++dz) {
+        int cz = c[2] + dz;
+        cz = cz < 0 ? cz + nc_[2] : cz >= nc_[2] ? cz - nc_[2] : cz;
+        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, best);
+      }
+    }
+  }
+  cand_[i] = best;
+  schedule(i);
+}
+
+void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
+  Event& best = cand_[i];
+  if (best.partner >= 0 && p_[best.partner].count != best.partner_count) {
+    predict_full(i);  // the cached candidate is stale: the runner-up may be anywhere
+    return;
+  }
+  // Only the layer of cells that just came into the neighbourhood can hold new partners.
+  const int* c = p_[i].c;
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const bool active = a < cfg_.d;
+    lo[a] = active ? -1 : 0;
+    hi[a] = active ? 1 : 0;
+  }
+  lo[axis] = hi[axis] = dir;
+  for (int dx = lo[0]; dx <= hi[0]; ++dx) {
+    int cx = c[0] + dx;
+    cx = cx < 0 ? cx + nc_[0] : cx >= nc_[0] ? cx - nc_[0] : cx;
+    for (int dy = lo[1]; dy <= hi[1]; ++dy) {
+      int cy = c[1] + dy;
+      if (cy < 0 || cy >= nc_[1]) {
+        if (cfg_.walls) continue;
+        cy = cy < 0 ? cy + nc_[1] : cy - nc_[1];
+      }
+      for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+        int cz = c[2] + dz;
+        cz = cz < 0 ? cz + nc_[2] : cz >= nc_[2] ? cz - nc_[2] : cz;
+        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, best);
+      }
+    }
+  }
+  schedule(i);
+}
+
+void EdmdSystem::schedule(int i) {
+  const Particle& q = p_[i];
+  Event e = cand_[i];
+  const double* r = &q.r.x;
+  const double* v = &q.v.x;
+  for (int a = 0; a < cfg_.d; ++a) {
+    if (v[a] == 0.0) continue;
+    const int dir = v[a] > 0.0 ? 1 : 0;
+    const double face = lo_[a] + (q.c[a] + dir) * w_[a];
+    const double t = std::max(now_, q.t + (face - r[a]) / v[a]);
+    if (t < e.t) {
+      const bool wall = a == 1 && cfg_.walls && q.c[1] == (dir ? nc_[1] - 1 : 0);
+      e = wall ? Event{t, dir, 0, EdmdEventKind::wall}
+               : Event{t, 2 * a + dir, 0, EdmdEventKind::cell_crossing};
+    }
+  }
+  ev_[i] = e;
+  heap_update(i);
+}
+
+// ---- cells and heap -----------------------------------------------------------------------
+
+void EdmdSystem::cell_insert(int i) {
+  const int c = cell_index(p_[i].c);
+  p_[i].prev = -1;
+  p_[i].next = head_[c];
+  if (head_[c] >= 0) p_[head_[c]].prev = i;
+  head_[c] = i;
+}
+
+void EdmdSystem::cell_remove(int i) {
+  Particle& q = p_[i];
+  if (q.prev >= 0)
+    p_[q.prev].next = q.next;
+  else
+    head_[cell_index(q.c)] = q.next;
+  if (q.next >= 0) p_[q.next].prev = q.prev;
+  q.next = q.prev = -1;
+}
+
+void EdmdSystem::heap_update(int i) {
+  const int k = pos_[i];
+  heap_[k].t = ev_[i].t;
+  heap_up(k);
+  heap_down(pos_[i]);
+}
+
+void EdmdSystem::heap_up(int k) {
+  const HeapNode x = heap_[k];
+  while (k > 0) {
+    const int parent = (k - 1) >> 1;
+    if (!(x.t < heap_[parent].t)) break;
+    heap_[k] = heap_[parent];
+    pos_[heap_[k].id] = k;
+    k = parent;
+  }
+  heap_[k] = x;
+  pos_[x.id] = k;
+}
+
+void EdmdSystem::heap_down(int k) {
+  const int n = static_cast<int>(heap_.size());
+  const HeapNode x = heap_[k];
+  for (;;) {
+    int child = 2 * k + 1;
+    if (child >= n) break;
+    if (child + 1 < n && heap_[child + 1].t < heap_[child].t) ++child;
+    if (!(heap_[child].t < x.t)) break;
+    heap_[k] = heap_[child];
+    pos_[heap_[k].id] = k;
+    k = child;
+  }
+  heap_[k] = x;
+  pos_[x.id] = k;
+}
+
+// ---- diagnostics --------------------------------------------------------------------------
+
+double EdmdSystem::kinetic_energy() const {
+  double e = 0.0;
+  for (const Particle& q : p_) e += 0.5 * norm2(q.v);
+  return e;
+}
+
+Vec3 EdmdSystem::momentum() const {
+  Vec3 m;
+  for (const Particle& q : p_) m += q.v;
+  return m;
+}
+
+double EdmdSystem::max_overlap() const {
+  double worst = -kInf;
+  const int zr = cfg_.d == 3 ? 1 : 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const int* c = p_[i].c;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -zr; dz <= zr; ++dz) {
+          int cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          bool skip = false;
+          for (int a = 0; a < 3; ++a)
+            if (cc[a] < 0 || cc[a] >= nc_[a]) {
+              if (a == 1 && cfg_.walls) skip = true;
+              cc[a] = (cc[a] + nc_[a]) % nc_[a];
+            }
+          if (skip) continue;
+          for (int j = head_[cell_index(cc)]; j >= 0; j = p_[j].next) {
+            if (j <= static_cast<int>(i)) continue;
+            const Vec3 dr = min_image(p_[j].r - p_[i].r);
+            worst = std::max(worst, cfg_.sigma - norm(dr));
+          }
+        }
+  }
+  return worst;
+}
+
+std::size_t EdmdSystem::bytes() const {
+  return p_.size() * (sizeof(Particle) + 2 * sizeof(Event) + sizeof(HeapNode) + sizeof(int)) +
+         head_.size() * sizeof(int);
+}
+
+}  // namespace granval::sim

@@ -1,0 +1,332 @@
+// Unit tests of the EDMD engine and simulator (label unit; a few seconds in total).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "granval/sim/edmd.hpp"
+#include "granval/sim/geometry.hpp"
+
+namespace granval::sim {
+namespace {
+
+// Periodic cube of N spheres at solid fraction phi with λ̄ = 1 (SPEC §1 units).
+EdmdConfig periodic_cube(std::int64_t N, double phi, double alpha) {
+  EdmdConfig cfg;
+  cfg.d = 3;
+  cfg.sigma = sigma_for_solid_fraction(3, phi);
+  cfg.alpha = alpha;
+  cfg.walls = false;
+  const double n = n_sigma_for_unit_mfp(3) / (cfg.sigma * cfg.sigma);
+  cfg.Lx = cfg.Ly = cfg.Lz = std::cbrt(static_cast<double>(N) / n);
+  return cfg;
+}
+
+// Carnahan–Starling contact value g(σ) = (1 − φ/2)/(1 − φ)³.
+double g_cs(double phi) {
+  return (1.0 - 0.5 * phi) / std::pow(1.0 - phi, 3);
+}
+
+double temperature(const EdmdSystem& s) {
+  Vec3 u = s.momentum() * (1.0 / static_cast<double>(s.size()));
+  return (2.0 * s.kinetic_energy() / static_cast<double>(s.size()) - norm2(u)) / 3.0;
+}
+
+TEST(EdmdCollision, TwoBodyExactPostVelocities) {
+  // Checks one off-centre collision against the SPEC §1 rule computed by hand: the contact
+  // time from |r12(t)| = σ, and v1' = v1 − ½(1+α)(σ̂·g)σ̂, v2' = v2 + ½(1+α)(σ̂·g)σ̂.
+  // Tolerances: a few ulps of the O(1) quantities involved (round-off only).
+  EdmdConfig cfg;
+  cfg.sigma = 1.0;
+  cfg.alpha = 0.8;
+  cfg.walls = false;
+  cfg.Lx = cfg.Ly = cfg.Lz = 10.0;
+  std::vector<Vec3> r{{3.0, 0.0, 5.0}, {6.0, 0.5, 5.0}};
+  std::vector<Vec3> v{{1.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}};
+  EdmdSystem s(cfg, r, v, nullptr);
+  const double dx = std::sqrt(0.75);
+  const double tc = (3.0 - dx) / 2.0;  // closing speed 2
+  s.run_until(tc * (1.0 - 1e-9));
+  EXPECT_EQ(s.counters().collisions, 0);
+  s.run_until(tc * (1.0 + 1e-9));
+  ASSERT_EQ(s.counters().collisions, 1);
+  const Vec3 n{dx, 0.5, 0.0};  // σ̂ at contact
+  const double gn = 2.0 * dx;  // σ̂·g with g = (2, 0, 0)
+  const double k = 0.5 * (1.0 + cfg.alpha) * gn;
+  EXPECT_NEAR(s.velocity(0).x, 1.0 - k * n.x, 1e-14);
+  EXPECT_NEAR(s.velocity(0).y, -k * n.y, 1e-14);
+  EXPECT_NEAR(s.velocity(1).x, -1.0 + k * n.x, 1e-14);
+  EXPECT_NEAR(s.velocity(1).y, k * n.y, 1e-14);
+  EXPECT_EQ(s.velocity(0).z, 0.0);
+  // Positions at the contact instant plus free flight since then: distance exactly σ at tc.
+  const Vec3 r12 = (s.position(1) - s.velocity(1) * (s.time() - tc)) -
+                   (s.position(0) - s.velocity(0) * (s.time() - tc));
+  EXPECT_NEAR(norm(r12), 1.0, 1e-12);
+  // Energy loss of the pair: (1 − α²)/4 (σ̂·g)² (m = 1).
+  EXPECT_NEAR(1.0 - s.kinetic_energy(), 0.25 * (1.0 - cfg.alpha * cfg.alpha) * gn * gn, 1e-13);
+}
+
+TEST(EdmdCollision, HeadOnAcrossPeriodicBoundary) {
+  // Checks the minimum image: two spheres approaching through the x boundary collide at the
+  // time the unwrapped geometry gives and exchange velocities (α = 1, equal masses).
+  EdmdConfig cfg;
+  cfg.sigma = 1.0;
+  cfg.alpha = 1.0;
+  cfg.walls = false;
+  cfg.Lx = cfg.Ly = cfg.Lz = 6.0;
+  std::vector<Vec3> r{{0.5, 3.0, 3.0}, {5.0, 3.0, 3.0}};  // gap across x = 0: 1.5 − σ
+  std::vector<Vec3> v{{-0.5, 0.0, 0.0}, {0.5, 0.0, 0.0}};
+  EdmdSystem s(cfg, r, v, nullptr);
+  s.run_until(0.5 * (1.0 - 1e-9));  // gap 0.5 closed at speed 1
+  EXPECT_EQ(s.counters().collisions, 0);
+  s.run_until(0.5 * (1.0 + 1e-9));
+  ASSERT_EQ(s.counters().collisions, 1);
+  EXPECT_NEAR(s.velocity(0).x, 0.5, 1e-15);
+  EXPECT_NEAR(s.velocity(1).x, -0.5, 1e-15);
+}
+
+TEST(EdmdConservation, ElasticEnergyAndMomentumToRoundOff) {
+  // Checks that with α = 1 and no walls the event loop conserves energy and momentum to
+  // round-off over ~10⁵ collisions. Tolerance: each collision changes E by a few ulps,
+  // accumulating as a random walk: 10⁵ collisions × 1e−16 relative ≪ 1e−11.
+  const EdmdConfig cfg = periodic_cube(3000, 0.02, 1.0);
+  Rng rng(7);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, 3000, 1.0, 0.0, 0.0, rng, r, v);
+  EdmdSystem s(cfg, r, v, &rng);
+  const double E0 = s.kinetic_energy();
+  const Vec3 P0 = s.momentum();
+  s.run_until(25.0);
+  EXPECT_GT(s.counters().collisions, 50000);
+  EXPECT_NEAR(s.kinetic_energy() / E0 - 1.0, 0.0, 1e-11);
+  EXPECT_NEAR(norm(s.momentum() - P0), 0.0, 1e-9);  // |P| sums are O(sqrt(N)) ~ 50
+  EXPECT_LE(s.max_overlap(), 1e-10 * cfg.sigma);
+}
+
+TEST(EdmdOverlap, NeverAtDenseInelasticWithWalls) {
+  // Checks that no pair ever overlaps (beyond round-off) at a denser state (φ = 0.1) with
+  // inelastic collisions and thermal walls moving in opposite directions, checked at 40
+  // synchronisation instants. Tolerance 1e−9 σ: round-off of contact times and positions.
+  EdmdConfig cfg;
+  cfg.sigma = sigma_for_solid_fraction(3, 0.1);
+  cfg.alpha = 0.7;
+  cfg.walls = true;
+  cfg.Ly = 6.0;
+  cfg.wall_lo = {1.0, -3.0, +1, 3, 1.0};
+  cfg.wall_hi = {4.0, 3.0, -1, 3, 1.0};
+  const double n = n_sigma_for_unit_mfp(3) / (cfg.sigma * cfg.sigma);
+  const std::int64_t N = 2000;
+  cfg.Lx = cfg.Lz = std::sqrt(N / (n * cfg.Ly));
+  Rng rng(11);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, N, 2.0, -3.0, 3.0, rng, r, v);
+  EdmdSystem s(cfg, r, v, &rng);
+  double worst = -1.0;
+  double ymin = 1e9, ymax = -1e9;
+  for (int k = 1; k <= 40; ++k) {
+    s.run_until(0.25 * k);
+    worst = std::max(worst, s.max_overlap());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      ymin = std::min(ymin, s.position(i).y);
+      ymax = std::max(ymax, s.position(i).y);
+    }
+  }
+  EXPECT_GT(s.counters().collisions, 10000);
+  EXPECT_GT(s.counters().wall_hits, 1000);
+  EXPECT_LE(worst, 1e-9 * cfg.sigma);
+  EXPECT_GE(ymin, -0.5 * cfg.Ly - 1e-12);  // centres never pass the walls
+  EXPECT_LE(ymax, 0.5 * cfg.Ly + 1e-12);
+}
+
+TEST(EdmdEquilibrium, MaxwellianAndEnskogPressure) {
+  // Checks an elastic periodic gas at φ = 0.05: equipartition, Gaussian kurtosis
+  // ⟨v_x⁴⟩/⟨v_x²⟩² = 3, and the virial pressure of hard spheres,
+  //   p/(nT) = 1 + (2π/3) n σ³ g(σ) = 1 + 4φ g(σ)   (d = 3, φ = π n σ³/6),
+  // with the Carnahan–Starling g(σ) = (1 − φ/2)/(1 − φ)³ (exact to < 0.1% in p at φ = 0.05).
+  // The pressure comes from the shared LayerSampler (kinetic + collisional transfer), so this
+  // also tests its collisional convention. Tolerances: 4 standard errors of 8 block means.
+  const double phi = 0.05;
+  const std::int64_t N = 3000;
+  const EdmdConfig cfg = periodic_cube(N, phi, 1.0);
+  Rng rng(3);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng, r, v);
+  EdmdSystem s(cfg, r, v, &rng);
+  s.run_until(5.0);  // forget the random (uncorrelated) initial positions
+  const double n = N / (cfg.Lx * cfg.Ly * cfg.Lz);
+  LayerSampler sampler(3, cfg.Ly, 1, n, N);
+  s.set_sampler(&sampler);
+  const int blocks = 8, snaps = 25;
+  const double dt = 0.2;
+  std::vector<double> z, kurt, aniso;
+  for (int b = 0; b < blocks; ++b) {
+    double m2 = 0.0, m4 = 0.0;
+    for (int k = 1; k <= snaps; ++k) {
+      s.run_until(5.0 + (b * snaps + k) * dt);
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        sampler.add(s.position(i).y, s.velocity(i));
+        const double vx2 = s.velocity(i).x * s.velocity(i).x;
+        m2 += vx2;
+        m4 += vx2 * vx2;
+      }
+      sampler.end_snapshot();
+    }
+    LayerProfiles out;
+    out.resize(1, 1);
+    sampler.end_block(snaps * dt, 0, out);
+    const double nT = out.at(Field::n, 0, 0) * out.at(Field::T, 0, 0);
+    const double p =
+        (out.at(Field::Pxx, 0, 0) + out.at(Field::Pyy, 0, 0) + out.at(Field::Pzz, 0, 0)) / 3.0;
+    z.push_back(p / nT - 1.0);
+    const double M = static_cast<double>(N) * snaps;
+    kurt.push_back((m4 / M) / std::pow(m2 / M, 2));
+    aniso.push_back((out.at(Field::Pxx, 0, 0) - out.at(Field::Pyy, 0, 0)) / p);
+  }
+  auto mean_err = [](const std::vector<double>& x) {
+    double m = 0, s2 = 0;
+    for (double a : x) m += a;
+    m /= x.size();
+    for (double a : x) s2 += (a - m) * (a - m);
+    return std::pair{m, std::sqrt(s2 / (x.size() - 1) / x.size())};
+  };
+  const auto [zm, ze] = mean_err(z);
+  const auto [km, ke] = mean_err(kurt);
+  const auto [am, ae] = mean_err(aniso);
+  const double z_cs = 4.0 * phi * g_cs(phi);
+  EXPECT_NEAR(zm, z_cs, 4.0 * ze) << "p/(nT) − 1 = " << zm << " ± " << ze << ", CS " << z_cs;
+  EXPECT_NEAR(km, 3.0, 4.0 * ke);
+  EXPECT_NEAR(am, 0.0, 4.0 * ae);
+  EXPECT_LT(ze, 0.1 * z_cs);  // the test resolves the collisional part
+}
+
+TEST(EdmdSampler, HeatFluxGalileanInvariant) {
+  // Checks the collisional heat flux convention (sampler.hpp: lab-frame dE, peculiar q): an
+  // elastic equilibrium gas at φ = 0.05 moving as a whole with u = (5, 0, 0) has q = 0 and
+  // P_xy = 0. Before the sampler subtracted u_i P^c_ij, q_x came out as u_x P^c_xx
+  // ≈ 5 × 0.23 nT ≈ 1.5 (nT ≈ 1.27). Tolerance: 4 standard errors of 6 block means.
+  const std::int64_t N = 2000;
+  const EdmdConfig cfg = periodic_cube(N, 0.05, 1.0);
+  Rng rng(9);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng, r, v);
+  for (Vec3& w : v) w.x += 5.0;
+  EdmdSystem s(cfg, r, v, &rng);
+  s.run_until(3.0);
+  const double n = N / (cfg.Lx * cfg.Ly * cfg.Lz);
+  LayerSampler sampler(3, cfg.Ly, 1, n, N);
+  s.set_sampler(&sampler);
+  std::vector<double> qx, pxy;
+  for (int b = 0; b < 6; ++b) {
+    for (int k = 1; k <= 20; ++k) {
+      s.run_until(3.0 + (b * 20 + k) * 0.2);
+      for (std::size_t i = 0; i < s.size(); ++i) sampler.add(s.position(i).y, s.velocity(i));
+      sampler.end_snapshot();
+    }
+    LayerProfiles out;
+    out.resize(1, 1);
+    sampler.end_block(20 * 0.2, 0, out);
+    ASSERT_NEAR(out.at(Field::ux, 0, 0), 5.0, 0.1);
+    qx.push_back(out.at(Field::qx, 0, 0));
+    pxy.push_back(out.at(Field::Pxy, 0, 0));
+  }
+  for (const auto* x : {&qx, &pxy}) {
+    double m = 0, s2 = 0;
+    for (double a : *x) m += a;
+    m /= x->size();
+    for (double a : *x) s2 += (a - m) * (a - m);
+    const double err = std::sqrt(s2 / (x->size() - 1) / x->size());
+    EXPECT_NEAR(m, 0.0, 4.0 * err);
+    EXPECT_LT(err, 0.1);  // resolves the 1.5 the old convention gave
+  }
+}
+
+TEST(EdmdCooling, HaffLawAtEarlyTimes) {
+  // Checks homogeneous cooling at α = 0.9, φ = 0.007 against Haff's law (SPEC §3),
+  // T(t) = T0/(1 + ζ0 t/2)², with the Enskog cooling rate of a Maxwellian,
+  //   ζ0 = ζ*(α) ν g(σ),  ζ* = (5/12)(1 − α²),  ν = (16/5) n σ² sqrt(π T)   (c_η = 1),
+  // i.e. ζ0 = (4√π/3) g(σ) n σ² (1 − α²) sqrt(T). Tolerance 1.5% on T(t)/T_Haff: the Sonine
+  // correction ζ* → ζ*(1 + 3a2/16) with a2 ≈ −0.015 (SPEC §3) moves T(t = 8) by ≈ 0.2%, and
+  // the statistical error of the mean energy of N = 8000 particles after ~3 collisions per
+  // particle is below 0.5% (relative variance of v² is 2/3 per particle, 1/sqrt(N) ≈ 1.1%, and
+  // the cooling averages it over many collisions); the test fails for a 3% error in ζ0.
+  const double alpha = 0.9, phi = 0.007;
+  const std::int64_t N = 8000;
+  const EdmdConfig cfg = periodic_cube(N, phi, alpha);
+  Rng rng(5);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng, r, v);
+  EdmdSystem s(cfg, r, v, &rng);
+  const double n = N / (cfg.Lx * cfg.Ly * cfg.Lz);
+  const double T0 = temperature(s);
+  const double zeta0 = 4.0 * std::sqrt(std::numbers::pi) / 3.0 * g_cs(phi) * n * cfg.sigma *
+                       cfg.sigma * (1.0 - alpha * alpha) * std::sqrt(T0);
+  for (double t : {2.0, 4.0, 8.0}) {
+    s.run_until(t);
+    const double haff = T0 / std::pow(1.0 + 0.5 * zeta0 * t, 2);
+    EXPECT_NEAR(temperature(s) / haff, 1.0, 0.015) << "t = " << t;
+  }
+  EXPECT_LT(temperature(s) / T0, 0.75);  // it did cool appreciably
+}
+
+TEST(EdmdSimulator, EquilibriumBetweenEqualWallsAndSameSeedIdentical) {
+  // Checks the full simulator between two resting walls at equal temperature with α = 1:
+  // the stationary state is the equilibrium one, so every layer has T = 1, n = n̄, u = 0 and
+  // the walls exchange no net energy. Tolerances: T relaxes within a few collision times, so
+  // its 6 block means are independent: 5 standard errors of their mean. n and u_x are slow
+  // hydrodynamic modes (diffusive relaxation time ~ h²/D ≈ 50 ≫ one block), so block means are
+  // correlated and their spread underestimates the error; they are held to 3 single-snapshot
+  // standard deviations of a layer of N_k particles, sqrt(N_k)/N_k for n and sqrt(T/N_k) for
+  // u_x (time averaging can only shrink these). A second run with the same seed must be
+  // bit-identical (DESIGN: same seed and settings give identical output).
+  cases::Case c;
+  c.name = "edmd_equilibrium";
+  c.physics.alpha = 1.0;
+  c.physics.T_ratio = 1.0;
+  c.physics.dU = 0.0;
+  c.physics.h = 5.0;
+  c.physics.solid_fraction = 0.007;
+  c.sampling.layers = 5;
+  c.sampling.blocks = 6;
+  c.sampling.warmup_min = 5.0;
+  c.sampling.block_time = 4.0;
+  RunOptions opt;
+  opt.seed = 42;
+  opt.N = 3000;
+  opt.progress = false;
+  EdmdSimulator sim;
+  const LayerProfiles p = sim.run(c, opt);
+  ASSERT_EQ(p.n_blocks, 6);
+  for (int k = 0; k < p.n_layers; ++k) {
+    const double Nk = p.mean(Field::n_particles, k);
+    EXPECT_NEAR(p.mean(Field::n, k) / p.meta.n_mean, 1.0, 3.0 / std::sqrt(Nk)) << "layer " << k;
+    EXPECT_NEAR(p.mean(Field::ux, k), 0.0, 3.0 / std::sqrt(Nk)) << "layer " << k;
+    double m = 0, s2 = 0;
+    for (int b = 0; b < p.n_blocks; ++b) m += p.at(Field::T, b, k);
+    m /= p.n_blocks;
+    for (int b = 0; b < p.n_blocks; ++b) s2 += std::pow(p.at(Field::T, b, k) - m, 2);
+    const double err = std::sqrt(s2 / (p.n_blocks - 1) / p.n_blocks);
+    EXPECT_NEAR(m, 1.0, 5.0 * err) << "T layer " << k;
+    EXPECT_LT(err, 0.02);  // resolves T to better than 2%
+  }
+  double e_lo = 0, e_hi = 0;
+  for (int b = 0; b < p.n_blocks; ++b) {
+    e_lo += p.wall_lo[b].energy;
+    e_hi += p.wall_hi[b].energy;
+    EXPECT_GT(p.wall_lo[b].hits, 0.0);
+  }
+  // Energy balance of an elastic gas: what one wall puts in the other takes out (the gas
+  // energy is statistically stationary); compared with the gross exchange per hit (~T).
+  EXPECT_NEAR((e_lo + e_hi) / p.n_blocks, 0.0, 0.05 * p.wall_lo[0].hits);
+  EXPECT_GT(p.meta.cost.collisions, 0);
+  EXPECT_GT(p.meta.cost.particle_moves, p.meta.cost.collisions);
+
+  const LayerProfiles q = EdmdSimulator().run(c, opt);
+  EXPECT_EQ(p.data, q.data);
+  EXPECT_EQ(p.meta.cost.collisions, q.meta.cost.collisions);
+  EXPECT_EQ(p.wall_lo[3].energy, q.wall_lo[3].energy);
+}
+
+}  // namespace
+}  // namespace granval::sim

@@ -1,0 +1,168 @@
+// Event-driven molecular dynamics (EDMD) of inelastic smooth hard spheres (d = 3) or disks
+// (d = 2) between two thermal walls (SPEC §1, §6), and in a fully periodic box (homogeneous
+// cooling). See sim/edmd/README.md for units, the wall choice, the estimators and the knobs.
+//
+// The engine (EdmdSystem) follows the classic scheme: cell lists, one predicted event per
+// particle kept in an indexed binary heap (decrease/increase-key in O(log N)), local particle
+// clocks (a particle is moved only when it takes part in an event or at a sampling time), and
+// stale collisions recognised by the partner's collision counter. The loop reads as the
+// algorithm: pop the earliest event, hand it to the handler of its kind.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "granval/sim/rng.hpp"
+#include "granval/sim/sampler.hpp"
+#include "granval/sim/simulator.hpp"
+#include "granval/sim/thermal_wall.hpp"
+#include "granval/sim/vec.hpp"
+
+namespace granval::sim {
+
+enum class EdmdEventKind : std::uint8_t { collision, cell_crossing, wall, none };
+std::string_view edmd_event_name(EdmdEventKind k);
+
+struct EdmdConfig {
+  int d = 3;
+  double sigma = 1.0;  // diameter (internal units, λ̄)
+  double alpha = 1.0;  // normal restitution (SPEC §1)
+  // Box: x in [0, Lx), z in [0, Lz) periodic; y in [-Ly/2, Ly/2]: walls acting on particle
+  // centres at y = ±Ly/2 when `walls`, periodic otherwise. d = 2: Lz is ignored (z = 0).
+  double Lx = 1.0, Ly = 1.0, Lz = 1.0;
+  bool walls = true;
+  ThermalWall wall_lo{1.0, 0.0, +1, 3, 1.0};  // at y = −Ly/2
+  ThermalWall wall_hi{1.0, 0.0, -1, 3, 1.0};  // at y = +Ly/2
+  // Cell lists: mean number of particles per cell the grid aims at (cells are never smaller
+  // than σ and there are at least 3 per dimension). Chosen by measurement (bench_edmd).
+  double cell_occupancy = 2.0;
+  bool tc_model = false;  // TC model (Luding & McNamara): α → 1 if either partner collided
+  double t_c = 0.0;       // less than t_c ago
+};
+
+// Event counters of one run (all since construction).
+struct EdmdCounters {
+  std::int64_t collisions = 0;  // executed binary collisions
+  std::int64_t crossings = 0;   // cell crossings
+  std::int64_t wall_hits = 0;
+  std::int64_t stale = 0;           // popped collision events whose partner had changed
+  std::int64_t tc_activations = 0;  // collisions made elastic by the TC model
+  std::int64_t events() const { return collisions + crossings + wall_hits + stale; }
+};
+
+class EdmdSystem {
+ public:
+  // Positions must lie in the box and not overlap (throws std::invalid_argument otherwise).
+  EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<Vec3> v, Rng* rng);
+
+  // Random non-overlapping positions (uniform in the box; centres within the walls) and
+  // Maxwellian velocities at temperature T about u_x(y) linear from u_lo to u_hi.
+  static void random_state(const EdmdConfig& cfg, std::int64_t N, double T, double u_lo,
+                           double u_hi, Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v);
+
+  // Executes every event earlier than t, then moves all particles to time t (a sampling
+  // instant: positions() and velocities() are then current).
+  void run_until(double t);
+  double time() const { return now_; }
+
+  // Collision hooks for sampling: add_collision and add_collisional (lab-frame energy, see
+  // sampler.hpp) at every executed collision. nullptr = off.
+  void set_sampler(LayerSampler* s) { sampler_ = s; }
+
+  std::size_t size() const { return p_.size(); }
+  const Vec3& position(std::size_t i) const { return p_[i].r; }  // valid after run_until
+  const Vec3& velocity(std::size_t i) const { return p_[i].v; }
+  const EdmdCounters& counters() const { return cnt_; }
+  WallTally& tally_lo() { return tally_lo_; }
+  WallTally& tally_hi() { return tally_hi_; }
+  const EdmdConfig& config() const { return cfg_; }
+  std::array<int, 3> cells() const { return {nc_[0], nc_[1], nc_[2]}; }
+
+  double kinetic_energy() const;  // Σ m v²/2 (m = 1)
+  Vec3 momentum() const;
+  // Largest overlap σ − |r_ij| over all pairs (≤ 0 when none), by cell lists; call after
+  // run_until. Used by tests and debug checks.
+  double max_overlap() const;
+  std::size_t bytes() const;  // memory held by the engine
+
+ private:
+  struct Particle {
+    Vec3 r, v;
+    double t = 0.0;  // local clock: r is the position at time t
+    double t_last = -std::numeric_limits<double>::infinity();  // last collision (TC model)
+    std::uint32_t count = 0;   // trajectory changes (collisions, wall hits)
+    int c[3] = {0, 0, 0};      // cell coordinates
+    int next = -1, prev = -1;  // cell list links
+  };
+  struct Event {
+    double t = std::numeric_limits<double>::infinity();
+    int partner = -1;  // collision: partner; crossing: axis*2 + (dir > 0)
+    std::uint32_t partner_count = 0;
+    EdmdEventKind kind = EdmdEventKind::none;
+  };
+
+  // Handlers, one per event kind.
+  void on_collision(int i);
+  void on_cell_crossing(int i);
+  void on_wall(int i);
+
+  void predict_full(int i);  // scan all neighbour cells, then schedule i
+  void predict_after_crossing(int i, int axis, int dir);
+  void scan_cell(int i, int cell, Event& best) const;
+  void schedule(int i);                  // ev_[i] = min(cached collision, crossing/wall)
+  double pair_time(int i, int j) const;  // earliest contact time ≥ now_, or +inf
+  Vec3 min_image(Vec3 dr) const;
+  void advance(int i, double t) {
+    Particle& q = p_[i];
+    q.r += q.v * (t - q.t);
+    q.t = t;
+  }
+  int cell_index(const int c[3]) const { return (c[0] * nc_[1] + c[1]) * nc_[2] + c[2]; }
+  void cell_insert(int i);
+  void cell_remove(int i);
+
+  // Indexed binary min-heap of particles keyed by ev_[i].t.
+  void heap_update(int i);
+  void heap_up(int pos);
+  void heap_down(int pos);
+
+  EdmdConfig cfg_;
+  Rng* rng_;
+  LayerSampler* sampler_ = nullptr;
+  double now_ = 0.0;
+  double L_[3];
+  int nc_[3];
+  double w_[3];   // cell widths
+  double lo_[3];  // box lower corner
+  std::vector<Particle> p_;
+  std::vector<Event> ev_;    // the scheduled event of each particle
+  std::vector<Event> cand_;  // best collision found by the last scan of each particle
+  std::vector<int> head_;    // first particle of each cell
+  struct HeapNode {
+    double t;
+    int id;
+  };
+  std::vector<HeapNode> heap_;
+  std::vector<int> pos_;  // heap position of each particle
+  EdmdCounters cnt_;
+  WallTally tally_lo_, tally_hi_;
+};
+
+// The `edmd` simulator: Case → LayerProfiles (SPEC §6 sampling through the shared
+// LayerSampler; wall fluxes from the ThermalWall tallies).
+class EdmdSimulator : public Simulator {
+ public:
+  std::string_view name() const override { return "edmd"; }
+  LayerProfiles run(const cases::Case& c, const RunOptions& opt) override;
+
+  // Knob not in the case file (performance only, no effect on physics).
+  double cell_occupancy = 2.0;
+};
+
+std::unique_ptr<Simulator> make_edmd();
+
+}  // namespace granval::sim
