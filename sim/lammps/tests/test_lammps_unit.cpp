@@ -1,0 +1,163 @@
+// Unit tests of the LAMMPS method's pieces: the spring-dashpot contact that sets α, the wall
+// fix's emission law and tallies, and the driver's momentum bookkeeping on a short run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "granval/cases/case.hpp"
+#include "granval/sim/lammps.hpp"
+#include "granval/sim/simulator.hpp"
+#include "lammps_internal.hpp"
+
+namespace granval::sim::lammps {
+namespace {
+
+TEST(LammpsContact, HookeParametersGiveAlphaAndContactTime) {
+  // The closed form k_n, γ_n of a damped oscillator (reduced mass m/2) must give back
+  // α = exp(−γ_n t_c/2) and half-period π/ω = t_c; pure algebra, so to rounding (1e-12).
+  for (double alpha : {0.5, 0.7, 0.9, 0.99}) {
+    const Contact c = hooke_contact(alpha, 0.01);
+    const double omega = std::sqrt(c.k_n / 0.5 - 0.25 * c.gamma_n * c.gamma_n);
+    EXPECT_NEAR(std::exp(-0.5 * c.gamma_n * 0.01), alpha, 1e-12);
+    EXPECT_NEAR(std::numbers::pi / omega, 0.01, 1e-12);
+  }
+}
+
+TEST(LammpsContact, TwoBodyRestitutionAlpha09) {
+  // LAMMPS's integration of a head-on gran/hooke contact at the default t_c/dt = 20, averaged
+  // over 64 onset phases (a gas samples them uniformly), must reproduce α = 0.9 within 0.5%
+  // (the brief's bound). Measured bias −1.2e-4 (README.md); single collisions scatter by up to
+  // +1% because the discrete onset and end of the contact depend on the phase.
+  EXPECT_NEAR(two_body_restitution_mean(0.9, 0.01, 20.0, 64), 0.9, 0.005 * 0.9);
+}
+
+TEST(LammpsContact, TwoBodyRestitutionAlpha07) {
+  // As above for α = 0.7, whose dashpot is 3.4× stronger: measured bias −2.7e-3 at t_c/dt = 20,
+  // −1.2e-3 at 50 (README.md); the bound is the brief's 0.5%.
+  EXPECT_NEAR(two_body_restitution_mean(0.7, 0.01, 20.0, 64), 0.7, 0.005 * 0.7);
+}
+
+TEST(LammpsContact, RestitutionScatterShrinksWithResolution) {
+  // The phase-to-phase scatter of α comes from where in a step the contact starts and ends, a
+  // first-order effect in dt/t_c: from 20 to 50 steps per contact it must shrink by ≈ 2.5
+  // (measured 2.7); asserting at least 2× leaves room for the O(dt²) remainder.
+  auto spread = [](double spc) {
+    double lo = 1.0, hi = 0.0;
+    for (int k = 0; k < 16; ++k) {
+      const double a = two_body_restitution(0.7, 0.01, spc, (k + 0.5) / 16);
+      lo = std::min(lo, a), hi = std::max(hi, a);
+    }
+    return hi - lo;
+  };
+  const double s20 = spread(20.0), s50 = spread(50.0);
+  EXPECT_GT(s20, 0.0);
+  EXPECT_LT(s50, 0.5 * s20);
+}
+
+TEST(LammpsWall, EmittedVelocityMoments) {
+  // fix wall/thermal must emit from each wall with that wall's T and U (SPEC §1): ⟨v_x⟩ = U,
+  // Var v_x = Var v_z = T, v_y into the gas with ⟨|v_y|⟩ = sqrt(πT/2), ⟨v_y²⟩ = 2T. Tolerance:
+  // 5 standard errors of the mean from the exact variances (T, T, (2 − π/2)T, 4T²), so a
+  // correct fix fails with probability < 1e-5 per moment.
+  const double T_lo = 1.0, U_lo = -1.0, T_hi = 4.0, U_hi = 2.0;
+  const WallRun r = wall_emission_run(1000, 1.0, T_lo, U_lo, T_hi, U_hi, 0.004, 2500, 7);
+  struct Side {
+    const std::vector<Vec3>& v;
+    double T, U, sign;
+  };
+  for (const Side& s :
+       {Side{r.emitted_lo, T_lo, U_lo, +1.0}, Side{r.emitted_hi, T_hi, U_hi, -1.0}}) {
+    const double n = static_cast<double>(s.v.size());
+    ASSERT_GT(n, 5000.0);
+    double mx = 0, mz = 0, my = 0, mxx = 0, mzz = 0, myy = 0;
+    bool inward = true;
+    for (const Vec3& v : s.v) {
+      mx += v.x, mz += v.z, my += s.sign * v.y;
+      mxx += (v.x - s.U) * (v.x - s.U), mzz += v.z * v.z, myy += v.y * v.y;
+      inward = inward && s.sign * v.y > 0.0;
+    }
+    mx /= n, mz /= n, my /= n, mxx /= n, mzz /= n, myy /= n;
+    EXPECT_TRUE(inward);
+    const double se = 5.0 / std::sqrt(n);
+    EXPECT_NEAR(mx, s.U, se * std::sqrt(s.T));
+    EXPECT_NEAR(mz, 0.0, se * std::sqrt(s.T));
+    EXPECT_NEAR(my, std::sqrt(std::numbers::pi * s.T / 2.0),
+                se * std::sqrt((2.0 - std::numbers::pi / 2.0) * s.T));
+    EXPECT_NEAR(mxx, s.T, se * std::sqrt(2.0) * s.T);
+    EXPECT_NEAR(mzz, s.T, se * std::sqrt(2.0) * s.T);
+    EXPECT_NEAR(myy, 2.0 * s.T, se * 2.0 * s.T);
+  }
+  // The tallies count every emission.
+  EXPECT_EQ(r.lo.hits, static_cast<std::int64_t>(r.emitted_lo.size()));
+  EXPECT_EQ(r.hi.hits, static_cast<std::int64_t>(r.emitted_hi.size()));
+}
+
+// A short sheared case for the driver tests: pure Couette (T+ = T−), h = 5 λ̄, stiff but cheap
+// contacts (t_c = 0.1 σ sqrt(m/T−), 10 steps per contact): the identities tested hold for any
+// t_c, so the test buys speed with softness it does not depend on.
+cases::Case short_couette() {
+  cases::Case c;
+  c.name = "lammps_unit_couette";
+  c.physics.alpha = 0.9;
+  c.physics.T_ratio = 1.0;
+  c.physics.dU = 3.0;
+  c.physics.h = 5.0;
+  c.sampling.layers = 10;
+  c.sampling.blocks = 6;
+  c.sampling.warmup_min = 20.0;
+  c.sampling.block_time = 10.0;
+  c.lammps.N = 400;
+  c.lammps.contact_time = 0.1 * 6.0 * std::numbers::sqrt2 * c.physics.solid_fraction;
+  c.lammps.steps_per_contact = 10.0;
+  return c;
+}
+
+TEST(LammpsDriver, WallShearStressEqualsBulkPxy) {
+  // Steady Couette flow has ∂_y P_xy = 0 (SPEC §2), so the x momentum the walls inject per unit
+  // area and time must equal the bulk flux: x momentum balance of the gas above a plane gives
+  // px_hi = −P_xy, below it px_lo = +P_xy. (layer_profiles.hpp's WallFlux comment states the
+  // opposite signs; the balance and this run agree on these.) The wall value must equal the
+  // sampled bulk P_xy (kinetic + collisional virial) in every layer. Compared over the block
+  // means with 4 combined standard errors of 6 blocks (statistical).
+  RunOptions opt;
+  opt.seed = 11;
+  opt.progress = false;
+  const LayerProfiles p = make_lammps()->run(short_couette(), opt);
+  ASSERT_EQ(p.n_blocks, 6);
+  ASSERT_EQ(p.wall_lo.size(), 6u);
+  const int B = p.n_blocks, K = p.n_layers;
+  std::vector<double> wall(B), bulk(B);
+  for (int b = 0; b < B; ++b) {
+    wall[b] = 0.5 * (p.wall_lo[b].px - p.wall_hi[b].px);
+    double s = 0;
+    for (int k = 0; k < K; ++k) s += p.at(Field::Pxy, b, k);
+    bulk[b] = s / K;
+  }
+  auto mean_se = [B](const std::vector<double>& x) {
+    double m = 0, v = 0;
+    for (double xi : x) m += xi;
+    m /= B;
+    for (double xi : x) v += (xi - m) * (xi - m);
+    return std::pair{m, std::sqrt(v / (B - 1) / B)};
+  };
+  const auto [mw, sw] = mean_se(wall);
+  const auto [mb, sb] = mean_se(bulk);
+  // Shear flow with U+ > U−: momentum flows down the gradient, P_xy < 0, clearly resolved.
+  EXPECT_LT(mw, -5.0 * sw);
+  EXPECT_NEAR(mb, mw, 4.0 * std::hypot(sw, sb));
+  // Momentum balance of the walls themselves: what one injects the other removes.
+  // (Block means of the sum, 4 standard errors.)
+  std::vector<double> net(B);
+  for (int b = 0; b < B; ++b) net[b] = p.wall_lo[b].px + p.wall_hi[b].px;
+  const auto [mn, sn] = mean_se(net);
+  EXPECT_NEAR(mn, 0.0, 4.0 * sn);
+  // The sampler saw every particle: mean density over the slab is n̄.
+  double n = 0;
+  for (int k = 0; k < K; ++k) n += p.mean(Field::n, k) / K;
+  EXPECT_NEAR(n / p.meta.n_mean, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace granval::sim::lammps
