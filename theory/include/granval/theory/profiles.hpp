@@ -18,19 +18,28 @@ class Profile {
   double Phi() const;
   FlowClass flow_class(SignBands bands = {}) const;
 
-  double T(double s) const;          // temperature at s
+  double T(double s) const;  // temperature at s
   double dT_ds(double s) const;
-  double u(double s) const;          // u_x(s) = a s + C
-  double y(double s) const;          // y(0) = 0; monotone in s
-  double s_of_y(double y) const;     // inverse of y(s) (Newton on the monotone map)
+  double u(double s) const;       // u_x(s) = a s + C
+  double y(double s) const;       // y(0) = 0; monotone in s
+  double s_of_y(double y) const;  // inverse of y(s) (Newton on the monotone map)
   double T_of_y(double y) const { return T(s_of_y(y)); }
   double u_of_y(double y) const { return u(s_of_y(y)); }
   // ∂_y T and ∂²_y T from the chain rule (SPEC §5 identities hold for them).
   double dT_dy(double s) const;
   double d2T_dy2(double s) const;
 
+  // (theory additions) The connected range of s around 0 where T(s) > 0 (±inf if unbounded);
+  // y, s_of_y and the derivatives are defined on it (NaN outside).
+  double s_min() const { return s_lo_; }
+  double s_max() const { return s_hi_; }
+
  private:
   double gamma_, A_, B_, a_, K_, C_, m_;
+  double g_ = 0, Phi_ = 0;      // g = −mγ (T = g s² + A s + B), Φ
+  double s_lo_ = 0, s_hi_ = 0;  // domain where T > 0
+  double Y(double s) const;     // ∫ sqrt(T) ds from a reference point (class-dependent)
+  double sing_dist(double l, double r) const;  // distance of [l, r] to the zeros of T in C
 };
 
 }  // namespace granval::theory
