@@ -67,6 +67,7 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<V
   }
   head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
   p_.resize(N);
+  cold_.resize(N);
   for (std::size_t i = 0; i < N; ++i) {
     Particle& q = p_[i];
     q.r = r[i];
@@ -80,21 +81,46 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<V
       } else if (x[a] < lo_[a] || x[a] > lo_[a] + L_[a]) {
         throw std::invalid_argument("edmd: particle " + std::to_string(i) + " outside the walls");
       }
-      q.c[a] = std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / w_[a])), 0, nc_[a] - 1);
+      cold_[i].c[a] =
+          std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / w_[a])), 0, nc_[a] - 1);
     }
     cell_insert(static_cast<int>(i));
   }
   if (max_overlap() > 1e-12 * cfg.sigma)
     throw std::invalid_argument("edmd: initial configuration has overlapping particles");
+  sort_particles();
+}
+
+void EdmdSystem::sort_particles() {
+  const int N = static_cast<int>(p_.size());
+  for (int i = 0; i < N; ++i) advance(i, now_);
+  std::vector<int> order(N);
+  for (int i = 0; i < N; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return cell_of(a) < cell_of(b); });
+  std::vector<Particle> p(N);
+  std::vector<Cold> cold(N);
+  for (int k = 0; k < N; ++k) {
+    p[k] = p_[order[k]];
+    cold[k] = cold_[order[k]];
+  }
+  p_.swap(p);
+  cold_.swap(cold);
+  std::fill(head_.begin(), head_.end(), -1);
+  for (int i = N - 1; i >= 0; --i) cell_insert(i);  // lists in increasing index order
   ev_.assign(N, Event{});
   cand_.assign(N, Event{});
   heap_.resize(N);
   pos_.resize(N);
-  for (std::size_t i = 0; i < N; ++i) {
-    heap_[i] = {kInf, static_cast<int>(i)};
-    pos_[i] = static_cast<int>(i);
+  for (int i = 0; i < N; ++i) {
+    heap_[i] = {kInf, i};
+    pos_[i] = i;
   }
-  for (std::size_t i = 0; i < N; ++i) predict_full(static_cast<int>(i));
+  for (int i = 0; i < N; ++i) predict_full(i);
+  ++cnt_.sorts;
+  // Every ~5 collisions per particle: by then a particle has moved ~5 free paths, several
+  // cells, and its neighbours are scattered in memory again.
+  next_sort_ = cnt_.collisions + 2 * static_cast<std::int64_t>(N) + 1;
 }
 
 void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, double u_lo,
@@ -207,7 +233,7 @@ void EdmdSystem::on_collision(int i) {
   if (gn > 0.0) {
     double alpha = cfg_.alpha;
     if (cfg_.tc_model && alpha < 1.0 &&
-        (now_ - a.t_last < cfg_.t_c || now_ - b.t_last < cfg_.t_c)) {
+        (now_ - cold_[i].t_last < cfg_.t_c || now_ - cold_[j].t_last < cfg_.t_c)) {
       alpha = 1.0;  // TC model: recently collided partners collide elastically
       ++cnt_.tc_activations;
     }
@@ -223,7 +249,7 @@ void EdmdSystem::on_collision(int i) {
       sampler_->add_collision(a.r.y + 0.5 * r12.y);
       sampler_->add_collisional(a.r.y, r12, dv, dE);
     }
-    a.t_last = b.t_last = now_;
+    cold_[i].t_last = cold_[j].t_last = now_;
     ++cnt_.collisions;
   }
   ++a.count;
@@ -240,10 +266,10 @@ void EdmdSystem::on_cell_crossing(int i) {
   const int dir = (e.partner & 1) ? +1 : -1;
   Particle& q = p_[i];
   cell_remove(i);
-  int c = q.c[axis] + dir;
+  int c = cold_[i].c[axis] + dir;
   if (c == nc_[axis]) c = 0;  // periodic wrap
   if (c < 0) c = nc_[axis] - 1;
-  q.c[axis] = c;
+  cold_[i].c[axis] = c;
   // Put the particle exactly on the face it crossed (removes round-off drift from the cells).
   (&q.r.x)[axis] = lo_[axis] + (dir > 0 ? c : c + 1) * w_[axis];
   cell_insert(i);
@@ -287,11 +313,10 @@ Vec3 EdmdSystem::min_image(Vec3 dr) const {
   return dr;
 }
 
-double EdmdSystem::pair_time(int i, int j) const {
-  const Particle& a = p_[i];
+double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j) const {
   const Particle& b = p_[j];
-  const Vec3 dv = b.v - a.v;
-  const Vec3 dr = min_image((b.r + b.v * (now_ - b.t)) - (a.r + a.v * (now_ - a.t)));
+  const Vec3 dv = b.v - vi;
+  const Vec3 dr = min_image((b.r + b.v * (now_ - b.t)) - ri);
   const double bb = dot(dr, dv);
   if (bb >= 0.0) return kInf;  // receding
   const double s2 = cfg_.sigma * cfg_.sigma;
@@ -303,17 +328,19 @@ double EdmdSystem::pair_time(int i, int j) const {
   return now_ + dr2 / (-bb + std::sqrt(disc));  // smaller root, cancellation-free form
 }
 
-void EdmdSystem::scan_cell(int i, int cell, Event& best) const {
+void EdmdSystem::scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, Event& best) const {
   for (int j = head_[cell]; j >= 0; j = p_[j].next) {
     if (j == i) continue;
-    const double t = pair_time(i, j);
+    const double t = pair_time(ri, vi, j);
     if (t < best.t) best = {t, j, p_[j].count, EdmdEventKind::collision};
   }
 }
 
 void EdmdSystem::predict_full(int i) {
   Event best;
-  const int* c = p_[i].c;
+  const int* c = cold_[i].c;
+  const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
+  const Vec3 vi = p_[i].v;
   const int zr = cfg_.d == 3 ? 1 : 0;
   for (int dx = -1; dx <= 1; ++dx) {
     int cx = c[0] + dx;
@@ -327,7 +354,7 @@ void EdmdSystem::predict_full(int i) {
       for (int dz = -zr; dz <= zr; ++dz) {
         int cz = c[2] + dz;
         cz = cz < 0 ? cz + nc_[2] : cz >= nc_[2] ? cz - nc_[2] : cz;
-        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, best);
+        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, ri, vi, best);
       }
     }
   }
@@ -342,7 +369,9 @@ void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
     return;
   }
   // Only the layer of cells that just came into the neighbourhood can hold new partners.
-  const int* c = p_[i].c;
+  const int* c = cold_[i].c;
+  const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
+  const Vec3 vi = p_[i].v;
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     const bool active = a < cfg_.d;
@@ -362,7 +391,7 @@ void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
       for (int dz = lo[2]; dz <= hi[2]; ++dz) {
         int cz = c[2] + dz;
         cz = cz < 0 ? cz + nc_[2] : cz >= nc_[2] ? cz - nc_[2] : cz;
-        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, best);
+        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, ri, vi, best);
       }
     }
   }
@@ -377,10 +406,10 @@ void EdmdSystem::schedule(int i) {
   for (int a = 0; a < cfg_.d; ++a) {
     if (v[a] == 0.0) continue;
     const int dir = v[a] > 0.0 ? 1 : 0;
-    const double face = lo_[a] + (q.c[a] + dir) * w_[a];
+    const double face = lo_[a] + (cold_[i].c[a] + dir) * w_[a];
     const double t = std::max(now_, q.t + (face - r[a]) / v[a]);
     if (t < e.t) {
-      const bool wall = a == 1 && cfg_.walls && q.c[1] == (dir ? nc_[1] - 1 : 0);
+      const bool wall = a == 1 && cfg_.walls && cold_[i].c[1] == (dir ? nc_[1] - 1 : 0);
       e = wall ? Event{t, dir, 0, EdmdEventKind::wall}
                : Event{t, 2 * a + dir, 0, EdmdEventKind::cell_crossing};
     }
@@ -392,21 +421,21 @@ void EdmdSystem::schedule(int i) {
 // ---- cells and heap -----------------------------------------------------------------------
 
 void EdmdSystem::cell_insert(int i) {
-  const int c = cell_index(p_[i].c);
-  p_[i].prev = -1;
+  const int c = cell_of(i);
+  cold_[i].prev = -1;
   p_[i].next = head_[c];
-  if (head_[c] >= 0) p_[head_[c]].prev = i;
+  if (head_[c] >= 0) cold_[head_[c]].prev = i;
   head_[c] = i;
 }
 
 void EdmdSystem::cell_remove(int i) {
-  Particle& q = p_[i];
-  if (q.prev >= 0)
-    p_[q.prev].next = q.next;
+  const int prev = cold_[i].prev, next = p_[i].next;
+  if (prev >= 0)
+    p_[prev].next = next;
   else
-    head_[cell_index(q.c)] = q.next;
-  if (q.next >= 0) p_[q.next].prev = q.prev;
-  q.next = q.prev = -1;
+    head_[cell_of(i)] = next;
+  if (next >= 0) cold_[next].prev = prev;
+  p_[i].next = cold_[i].prev = -1;
 }
 
 void EdmdSystem::heap_update(int i) {
@@ -419,7 +448,7 @@ void EdmdSystem::heap_update(int i) {
 void EdmdSystem::heap_up(int k) {
   const HeapNode x = heap_[k];
   while (k > 0) {
-    const int parent = (k - 1) >> 1;
+    const int parent = (k - 1) >> 2;
     if (!(x.t < heap_[parent].t)) break;
     heap_[k] = heap_[parent];
     pos_[heap_[k].id] = k;
@@ -433,9 +462,12 @@ void EdmdSystem::heap_down(int k) {
   const int n = static_cast<int>(heap_.size());
   const HeapNode x = heap_[k];
   for (;;) {
-    int child = 2 * k + 1;
-    if (child >= n) break;
-    if (child + 1 < n && heap_[child + 1].t < heap_[child].t) ++child;
+    const int first = 4 * k + 1;
+    if (first >= n) break;
+    const int last = std::min(first + 4, n);
+    int child = first;
+    for (int c = first + 1; c < last; ++c)
+      if (heap_[c].t < heap_[child].t) child = c;
     if (!(heap_[child].t < x.t)) break;
     heap_[k] = heap_[child];
     pos_[heap_[k].id] = k;
@@ -463,7 +495,7 @@ double EdmdSystem::max_overlap() const {
   double worst = -kInf;
   const int zr = cfg_.d == 3 ? 1 : 0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    const int* c = p_[i].c;
+    const int* c = cold_[i].c;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -zr; dz <= zr; ++dz) {
@@ -486,7 +518,8 @@ double EdmdSystem::max_overlap() const {
 }
 
 std::size_t EdmdSystem::bytes() const {
-  return p_.size() * (sizeof(Particle) + 2 * sizeof(Event) + sizeof(HeapNode) + sizeof(int)) +
+  return p_.size() * (sizeof(Particle) + sizeof(Cold) + 2 * sizeof(Event) + sizeof(HeapNode) +
+                      sizeof(int)) +
          head_.size() * sizeof(int);
 }
 

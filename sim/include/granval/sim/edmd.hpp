@@ -51,6 +51,7 @@ struct EdmdCounters {
   std::int64_t wall_hits = 0;
   std::int64_t stale = 0;           // popped collision events whose partner had changed
   std::int64_t tc_activations = 0;  // collisions made elastic by the TC model
+  std::int64_t sorts = 0;           // memory reorderings (sort_particles)
   std::int64_t events() const { return collisions + crossings + wall_hits + stale; }
 };
 
@@ -90,13 +91,19 @@ class EdmdSystem {
   std::size_t bytes() const;  // memory held by the engine
 
  private:
-  struct Particle {
-    Vec3 r, v;
-    double t = 0.0;  // local clock: r is the position at time t
+  // Hot data, one 64-byte cache line per particle: what a pair test and a flight need.
+  struct alignas(64) Particle {
+    Vec3 r;          // position at the local time t
+    double t = 0.0;  // local clock
+    Vec3 v;
+    std::uint32_t count = 0;  // trajectory changes (collisions, wall hits)
+    int next = -1;            // next particle in the same cell
+  };
+  // Cold data, touched only by the particle's own events.
+  struct Cold {
+    int c[3] = {0, 0, 0};                                      // cell coordinates
+    int prev = -1;                                             // previous particle in the same cell
     double t_last = -std::numeric_limits<double>::infinity();  // last collision (TC model)
-    std::uint32_t count = 0;   // trajectory changes (collisions, wall hits)
-    int c[3] = {0, 0, 0};      // cell coordinates
-    int next = -1, prev = -1;  // cell list links
   };
   struct Event {
     double t = std::numeric_limits<double>::infinity();
@@ -110,22 +117,28 @@ class EdmdSystem {
   void on_cell_crossing(int i);
   void on_wall(int i);
 
+  // Relabels the particles in cell order (so that neighbours are neighbours in memory) and
+  // predicts every event anew, at now_. Done every few collisions per particle.
+  void sort_particles();
   void predict_full(int i);  // scan all neighbour cells, then schedule i
   void predict_after_crossing(int i, int axis, int dir);
-  void scan_cell(int i, int cell, Event& best) const;
-  void schedule(int i);                  // ev_[i] = min(cached collision, crossing/wall)
-  double pair_time(int i, int j) const;  // earliest contact time ≥ now_, or +inf
+  void scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, Event& best) const;
+  void schedule(int i);  // ev_[i] = min(cached collision, crossing/wall)
+  // Earliest contact time ≥ now_ of i (at ri with vi at now_) and j, or +inf.
+  double pair_time(const Vec3& ri, const Vec3& vi, int j) const;
   Vec3 min_image(Vec3 dr) const;
   void advance(int i, double t) {
     Particle& q = p_[i];
     q.r += q.v * (t - q.t);
     q.t = t;
   }
+  int cell_of(int i) const { return cell_index(cold_[i].c); }
   int cell_index(const int c[3]) const { return (c[0] * nc_[1] + c[1]) * nc_[2] + c[2]; }
   void cell_insert(int i);
   void cell_remove(int i);
 
-  // Indexed binary min-heap of particles keyed by ev_[i].t.
+  // Indexed 4-ary min-heap of particles keyed by ev_[i].t (shallower than a binary heap:
+  // measured faster, bench_edmd).
   void heap_update(int i);
   void heap_up(int pos);
   void heap_down(int pos);
@@ -139,6 +152,7 @@ class EdmdSystem {
   double w_[3];   // cell widths
   double lo_[3];  // box lower corner
   std::vector<Particle> p_;
+  std::vector<Cold> cold_;
   std::vector<Event> ev_;    // the scheduled event of each particle
   std::vector<Event> cand_;  // best collision found by the last scan of each particle
   std::vector<int> head_;    // first particle of each cell
@@ -149,6 +163,7 @@ class EdmdSystem {
   std::vector<HeapNode> heap_;
   std::vector<int> pos_;  // heap position of each particle
   EdmdCounters cnt_;
+  std::int64_t next_sort_ = 0;  // collision count that triggers the next sort_particles()
   WallTally tally_lo_, tally_hi_;
 };
 
