@@ -67,6 +67,7 @@ struct Rule {
   bool known_deviation = false;    // a miss is reported as known-deviation, not fail
   std::string source;              // why this tolerance: "2σ of 16 block means", ...
   std::vector<std::string> methods;  // empty = every method
+  std::optional<double> value;     // reference value for reference = "exact" (validation::judge)
 };
 
 struct Case {

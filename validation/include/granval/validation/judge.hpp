@@ -1,4 +1,26 @@
 // Tolerance rules (cases::Rule) applied to a Measured result (DESIGN: validation::judge).
+//
+// Quantities (rule.quantity): numbers a, gamma, Phi, K, dT, dT_K1, p, eta, lambda, theta_x,
+// theta_y, phi, p_uniformity (alias p_uniform), h, T_lo, T_hi, n_lo, n_hi, slip_lo, slip_hi
+// (the wall values); discrete: class, gamma_sign, Phi_sign (−1, 0, +1 with the significance rule
+// of measure()).
+// References (rule.reference):
+//   grad      theory::grad(α, a_measured, d) for gamma, eta, lambda, theta_x, theta_y, phi,
+//             gamma_sign; skipped (with theory's reason) outside Grad's physical range. The
+//             reference error is the propagation of a's error, |∂ref/∂a|·σ_a.
+//   ns        Navier–Stokes (SPEC §3) for gamma (γ_NS(α, a)), eta, lambda, theta_x = theta_y = 1,
+//             phi = 0, gamma_sign. The measured value is first rescaled from Grad's convention
+//             to NS's (SPEC §2: a ∝ c_η, γ ∝ c_η², η* ∝ 1/c_η, λ*, φ* ∝ 1/c_λ) and the message
+//             says so.
+//   expected  the case's expected class: class, gamma_sign, Phi_sign (signs of that class).
+//   baseline  ctx.baseline, any quantity, within the combined error of both.
+//   exact     rule.value, any numeric quantity.
+// Outcome: pass if |diff| <= allowed = n_sigma·sqrt(σ_m² + σ_ref²) + tol_abs + tol_rel·|ref|
+// (discrete quantities: pass if equal); a miss is fail, or known-deviation when
+// rule.known_deviation; skipped when the rule does not apply (method not listed, no expected
+// class or baseline, Grad unphysical). A measured NaN is a miss. An unknown quantity or
+// reference, or a combination with no reference value (e.g. "K" vs "grad", "exact" without a
+// value), throws std::invalid_argument naming the rule.
 #pragma once
 
 #include <optional>
@@ -29,5 +51,9 @@ struct JudgeContext {
 
 std::vector<Verdict> judge(const Measured& m, const std::vector<cases::Rule>& rules,
                            const JudgeContext& ctx);
+
+// The quantity and reference names judge() understands (for loaders and error messages).
+const std::vector<std::string>& judge_quantities();
+const std::vector<std::string>& judge_references();
 
 }  // namespace granval::validation
