@@ -27,7 +27,7 @@ std::string_view field_name(Field f);  // "n", "ux", ... as used in HDF5 and JSO
 // Exchange with the walls during one block, per unit wall area per unit time (from the wall
 // kernel's exact tallies): momentum and energy given to the gas.
 struct WallFlux {
-  double px = 0.0;       // x momentum into the gas: −P_xy at the lower wall, +P_xy at the upper
+  double px = 0.0;       // x momentum into the gas: +P_xy at the lower wall, −P_xy at the upper
   double py = 0.0;
   double energy = 0.0;   // energy into the gas (heat + work)
   double hits = 0.0;     // hits per unit area per unit time

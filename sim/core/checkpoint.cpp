@@ -1,0 +1,143 @@
+// HDF5 layout of a checkpoint: root attribute kind (string); groups /f64, /i64, /u64 with one
+// 1-D dataset per key; group /str with one string attribute per key.
+#include "granval/sim/checkpoint.hpp"
+
+#include <stdexcept>
+
+#include "h5_detail.hpp"
+
+namespace granval::sim {
+namespace {
+
+template <class M>
+const typename M::mapped_type& find(const M& m, const std::string& key, const char* what) {
+  const auto it = m.find(key);
+  if (it == m.end())
+    throw std::runtime_error(std::string("checkpoint: missing ") + what + " " + key);
+  return it->second;
+}
+
+void check_key(const std::string& key) {
+  if (key.empty() || key.find('/') != std::string::npos || key.find('.') == 0)
+    throw std::invalid_argument("checkpoint: bad key '" + key + "'");
+}
+
+template <class T>
+void read_group(hid_t f, const char* name, const std::string& path,
+                std::map<std::string, std::vector<T>>& out) {
+  h5::Handle g = h5::open_group(f, name, path);
+  H5G_info_t info;
+  h5::check(H5Gget_info(g, &info), path + ": H5Gget_info");
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t len =
+        H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string key(static_cast<std::size_t>(len), '\0');
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, key.data(), key.size() + 1,
+                       H5P_DEFAULT);
+    out[key] = h5::read_dataset<T>(g, key, path);
+  }
+}
+
+}  // namespace
+
+double Checkpoint::get(const std::string& key) const {
+  const auto& v = find(f64, key, "f64");
+  if (v.size() != 1) throw std::runtime_error("checkpoint: " + key + " is not a scalar");
+  return v[0];
+}
+std::int64_t Checkpoint::get_int(const std::string& key) const {
+  const auto& v = find(i64, key, "i64");
+  if (v.size() != 1) throw std::runtime_error("checkpoint: " + key + " is not a scalar");
+  return v[0];
+}
+const std::vector<double>& Checkpoint::array(const std::string& key) const {
+  return find(f64, key, "f64");
+}
+const std::vector<std::int64_t>& Checkpoint::int_array(const std::string& key) const {
+  return find(i64, key, "i64");
+}
+const std::string& Checkpoint::text(const std::string& key) const {
+  return find(str, key, "str");
+}
+
+void Checkpoint::put_rng(const std::string& key, const Rng::State& s) {
+  u64[key] = {s.s[0], s.s[1], s.s[2], s.s[3]};
+  f64[key + "_cached"] = {s.cached_normal};
+  i64[key + "_has_cached"] = {s.has_cached ? 1 : 0};
+}
+Rng::State Checkpoint::get_rng(const std::string& key) const {
+  const auto& w = find(u64, key, "u64");
+  if (w.size() != 4) throw std::runtime_error("checkpoint: bad RNG state " + key);
+  Rng::State s;
+  for (int i = 0; i < 4; ++i) s.s[i] = w[i];
+  s.cached_normal = get(key + "_cached");
+  s.has_cached = get_int(key + "_has_cached") != 0;
+  return s;
+}
+void Checkpoint::put_tally(const std::string& key, const WallTally& t) {
+  i64[key + "_hits"] = {t.hits};
+  f64[key] = {t.momentum_in.x, t.momentum_in.y, t.momentum_in.z, t.energy_in};
+}
+WallTally Checkpoint::get_tally(const std::string& key) const {
+  const auto& v = array(key);
+  if (v.size() != 4) throw std::runtime_error("checkpoint: bad wall tally " + key);
+  WallTally t;
+  t.hits = get_int(key + "_hits");
+  t.momentum_in = {v[0], v[1], v[2]};
+  t.energy_in = v[3];
+  return t;
+}
+void Checkpoint::put_sampler(const std::string& key, LayerSampler& s) {
+  f64[key] = s.raw();
+  i64[key + "_snapshots"] = {s.raw_snapshots()};
+}
+void Checkpoint::get_sampler(const std::string& key, LayerSampler& s) const {
+  const auto& v = array(key);
+  if (v.size() != s.raw().size())
+    throw std::runtime_error("checkpoint: sampler " + key + " has a different layer count");
+  s.raw() = v;
+  s.raw_snapshots() = get_int(key + "_snapshots");
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& c) {
+  for (const auto& [k, v] : c.f64) check_key(k);
+  for (const auto& [k, v] : c.i64) check_key(k);
+  for (const auto& [k, v] : c.u64) check_key(k);
+  for (const auto& [k, v] : c.str) check_key(k);
+  h5::QuietErrors quiet;
+  h5::write_atomically(path, [&](const std::string& tmp) {
+    h5::Handle f = h5::create_file(tmp);
+    h5::write_attr_str(f, "kind", c.kind);
+    h5::Handle gf = h5::create_group(f, "f64"), gi = h5::create_group(f, "i64"),
+               gu = h5::create_group(f, "u64"), gs = h5::create_group(f, "str");
+    for (const auto& [k, v] : c.f64) h5::write_dataset(gf, k, v);
+    for (const auto& [k, v] : c.i64) h5::write_dataset(gi, k, v);
+    for (const auto& [k, v] : c.u64) h5::write_dataset(gu, k, v);
+    for (const auto& [k, v] : c.str) h5::write_attr_str(gs, k, v);
+    h5::check(H5Fflush(f, H5F_SCOPE_GLOBAL), tmp + ": flush failed");
+  });
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  h5::QuietErrors quiet;
+  h5::Handle f = h5::open_file(path);
+  Checkpoint c;
+  c.kind = h5::read_attr_str(f, "kind", path);
+  read_group(f, "f64", path, c.f64);
+  read_group(f, "i64", path, c.i64);
+  read_group(f, "u64", path, c.u64);
+  h5::Handle gs = h5::open_group(f, "str", path);
+  H5O_info_t info;
+  h5::check(H5Oget_info(gs, &info), path + ": H5Oget_info");
+  for (hsize_t i = 0; i < info.num_attrs; ++i) {
+    const ssize_t len =
+        H5Aget_name_by_idx(gs, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string key(static_cast<std::size_t>(len), '\0');
+    H5Aget_name_by_idx(gs, ".", H5_INDEX_NAME, H5_ITER_INC, i, key.data(), key.size() + 1,
+                       H5P_DEFAULT);
+    c.str[key] = h5::read_attr_str(gs, key, path);
+  }
+  return c;
+}
+
+}  // namespace granval::sim

@@ -1,0 +1,64 @@
+// DSMC in exact equilibrium (α = 1, both walls at rest at T− = 1): uniform density n̄,
+// T = T_wall, no shear stress, no heat flux, and a Maxwellian fourth moment
+// ⟨V⁴⟩ = d(d+2)T² (m = 1) measured from the particles. Every tolerance is 4.5 standard errors
+// of the 16 block means (statistical; Student t with 15 dof: two-sided p ≈ 4e−4 per check,
+// 25 checks per run → ≈ 1% false alarm for an arbitrary seed; the seed here is fixed).
+#include <gtest/gtest.h>
+
+#include "dsmc_test_util.hpp"
+#include "granval/sim/dsmc.hpp"
+
+using namespace granval::sim;
+using namespace dsmc_test;
+
+namespace {
+
+void check_equilibrium(int d, std::int64_t N, std::uint64_t seed) {
+  const auto c = equilibrium(d);
+  RunOptions o;
+  o.N = N;
+  o.seed = seed;
+  o.progress = false;
+  DsmcSimulator sim;
+  const LayerProfiles p = sim.run(c, o);
+  ASSERT_EQ(p.n_blocks, 16);
+  EXPECT_NE(p.meta.steady_state.find("steady at"), std::string::npos) << p.meta.steady_state;
+  const double k = 4.5;
+  for (int l = 0; l < p.n_layers; ++l) {
+    const Stat n = layer_stat(p, Field::n, l);
+    EXPECT_NEAR(n.mean, p.meta.n_mean, k * n.err) << "layer " << l;
+    const Stat T = layer_stat(p, Field::T, l);
+    EXPECT_NEAR(T.mean, 1.0, k * T.err) << "layer " << l;
+    const Stat pxy = layer_stat(p, Field::Pxy, l);
+    EXPECT_NEAR(pxy.mean, 0.0, k * pxy.err) << "layer " << l;
+    const Stat qy = layer_stat(p, Field::qy, l);
+    EXPECT_NEAR(qy.mean, 0.0, k * qy.err) << "layer " << l;
+    // Fourth cumulant per block: a2 = ⟨V⁴⟩/(d(d+2)T²) − 1, zero for a Maxwellian.
+    std::vector<double> a2;
+    for (int b = 0; b < p.n_blocks; ++b) {
+      const double Tb = p.at(Field::T, b, l);
+      a2.push_back(sim.diagnostics().V4[b * p.n_layers + l] / (d * (d + 2) * Tb * Tb) - 1.0);
+    }
+    const Stat s = stat(a2);
+    EXPECT_NEAR(s.mean, 0.0, k * s.err) << "layer " << l;
+    EXPECT_LT(s.err, 0.02);  // the check has teeth: a2 resolved to better than 2%
+  }
+  // The walls exchange no net energy or momentum in equilibrium.
+  std::vector<double> e, px;
+  for (int b = 0; b < p.n_blocks; ++b) {
+    e.push_back(p.wall_lo[b].energy + p.wall_hi[b].energy);
+    px.push_back(p.wall_lo[b].px);
+  }
+  EXPECT_NEAR(stat(e).mean, 0.0, k * stat(e).err);
+  EXPECT_NEAR(stat(px).mean, 0.0, k * stat(px).err);
+}
+
+}  // namespace
+
+TEST(DsmcEquilibrium, UniformMaxwellian3D) {
+  check_equilibrium(3, 4000, 101);
+}
+
+TEST(DsmcEquilibrium, UniformMaxwellian2D) {
+  check_equilibrium(2, 4000, 202);
+}

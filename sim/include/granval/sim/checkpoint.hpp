@@ -1,0 +1,46 @@
+// Checkpoints of a simulator's whole state in one HDF5 file (C API), so that a resumed run
+// reproduces the uninterrupted run bit for bit (DESIGN: "stopped and resumed without losing
+// samples"). Generic: a simulator puts named arrays of float64 / int64 / uint64 and strings;
+// doubles are stored as IEEE binary, so values round-trip exactly. Written to a temporary name
+// and renamed, so a kill during writing leaves the previous checkpoint intact.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "granval/sim/rng.hpp"
+#include "granval/sim/sampler.hpp"
+#include "granval/sim/thermal_wall.hpp"
+
+namespace granval::sim {
+
+struct Checkpoint {
+  std::string kind;  // what wrote it and its layout version, e.g. "dsmc/1"
+  std::map<std::string, std::vector<double>> f64;
+  std::map<std::string, std::vector<std::int64_t>> i64;
+  std::map<std::string, std::vector<std::uint64_t>> u64;
+  std::map<std::string, std::string> str;
+
+  // Scalars and composite core types (keys must not contain '/').
+  void put(const std::string& key, double v) { f64[key] = {v}; }
+  void put_int(const std::string& key, std::int64_t v) { i64[key] = {v}; }
+  double get(const std::string& key) const;            // throws std::runtime_error if missing
+  std::int64_t get_int(const std::string& key) const;  // idem
+  const std::vector<double>& array(const std::string& key) const;
+  const std::vector<std::int64_t>& int_array(const std::string& key) const;
+  const std::string& text(const std::string& key) const;
+
+  void put_rng(const std::string& key, const Rng::State& s);
+  Rng::State get_rng(const std::string& key) const;
+  void put_tally(const std::string& key, const WallTally& t);
+  WallTally get_tally(const std::string& key) const;
+  void put_sampler(const std::string& key, LayerSampler& s);  // raw accumulators
+  void get_sampler(const std::string& key, LayerSampler& s) const;
+};
+
+void write_checkpoint(const std::string& path, const Checkpoint& c);  // throws runtime_error
+Checkpoint read_checkpoint(const std::string& path);                  // throws runtime_error
+
+}  // namespace granval::sim

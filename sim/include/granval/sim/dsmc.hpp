@@ -1,0 +1,42 @@
+// Direct simulation Monte Carlo of a dilute granular gas of inelastic smooth hard spheres
+// (d = 3) or disks (d = 2) between two thermal walls (SPEC §1), or in a periodic box without
+// walls (homogeneous cooling, physics.walls = false). One-dimensional in space (y), d velocity
+// components. Bird's no-time-counter scheme in collision cells of λ_local/cells_per_mfp,
+// re-binned from the density profile at every block. Details, units, estimators, knobs and
+// defaults: sim/dsmc/README.md.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "granval/sim/simulator.hpp"
+
+namespace granval::sim {
+
+// What a DSMC run measures beyond LayerProfiles (for tests and reports): per sampling block
+// and layer, row-major [blocks][layers] like LayerProfiles::data.
+struct DsmcDiagnostics {
+  std::vector<double> dissipation;  // energy lost in collisions per unit volume per unit time
+  std::vector<double> V4;  // ⟨|V|⁴⟩ (m = 1), V = v − u of the layer, from the particles
+  std::vector<double> t_start, t_end;  // simulated time at the start and end of each block
+  int cells = 0;                       // collision cells at the last re-binning
+  double dt = 0;                       // time step at the last re-binning
+  double min_particles_per_cell = 0;   // N / cells
+};
+
+class DsmcSimulator final : public Simulator {
+ public:
+  std::string_view name() const override { return "dsmc"; }
+  // Throws std::invalid_argument for bad settings and std::runtime_error when no steady state
+  // is reached by sampling.warmup_max. With RunOptions::stop_after_blocks = k the run stops
+  // after k sampling blocks, writes the checkpoint and returns the first k blocks.
+  LayerProfiles run(const cases::Case& c, const RunOptions& opt) override;
+  const DsmcDiagnostics& diagnostics() const { return diag_; }
+
+ private:
+  DsmcDiagnostics diag_;
+};
+
+std::unique_ptr<Simulator> make_dsmc();
+
+}  // namespace granval::sim
