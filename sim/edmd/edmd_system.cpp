@@ -28,12 +28,84 @@ std::string_view edmd_event_name(EdmdEventKind k) {
 EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<Vec3> v, Rng* rng)
     : cfg_(cfg), rng_(rng) {
   if (r.size() != v.size()) throw std::invalid_argument("edmd: positions and velocities differ");
+  const std::size_t N = r.size();
+  init_grid(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    Particle& q = p_[i];
+    q.r = r[i];
+    q.v = v[i];
+    if (cfg.d == 2) q.r.z = q.v.z = 0.0;
+    double* x = &q.r.x;
+    for (int a = 0; a < cfg.d; ++a) {
+      const bool periodic = a != 1 || !cfg.walls;
+      if (periodic) {
+        x[a] -= L_[a] * std::floor((x[a] - lo_[a]) / L_[a]);
+      } else if (x[a] < lo_[a] || x[a] > lo_[a] + L_[a]) {
+        throw std::invalid_argument("edmd: particle " + std::to_string(i) + " outside the walls");
+      }
+      cold_[i].c[a] =
+          std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / w_[a])), 0, nc_[a] - 1);
+    }
+    cell_insert(static_cast<int>(i));
+  }
+  if (max_overlap() > 1e-12 * cfg.sigma)
+    throw std::invalid_argument("edmd: initial configuration has overlapping particles");
+  sort_particles();
+}
+
+EdmdSystem::EdmdSystem(const EdmdConfig& cfg, const EdmdState& st, Rng* rng)
+    : cfg_(cfg), rng_(rng) {
+  const std::size_t N = st.r.size();
+  if (st.v.size() != N || st.count.size() != N || st.cell.size() != 3 * N || st.t_last.size() != N)
+    throw std::invalid_argument("edmd: inconsistent state arrays");
+  init_grid(N);
+  now_ = st.now;
+  for (std::size_t i = 0; i < N; ++i) {
+    p_[i].r = st.r[i];
+    p_[i].v = st.v[i];
+    p_[i].t = now_;
+    p_[i].count = static_cast<std::uint32_t>(st.count[i]);
+    for (int a = 0; a < 3; ++a) {
+      const auto c = st.cell[3 * i + a];
+      if (c < 0 || c >= nc_[a]) throw std::invalid_argument("edmd: state has a cell off the grid");
+      cold_[i].c[a] = static_cast<int>(c);
+    }
+    cold_[i].t_last = st.t_last[i];
+    cell_insert(static_cast<int>(i));
+  }
+  sort_particles();
+  cnt_ = st.counters;
+  next_sort_ = cnt_.collisions + 2 * static_cast<std::int64_t>(N) + 1;
+}
+
+EdmdState EdmdSystem::state() const {
+  EdmdState st;
+  st.now = now_;
+  const std::size_t N = p_.size();
+  st.r.resize(N);
+  st.v.resize(N);
+  st.count.resize(N);
+  st.cell.resize(3 * N);
+  st.t_last.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    if (p_[i].t != now_) throw std::logic_error("edmd: state() needs synchronised particles");
+    st.r[i] = p_[i].r;
+    st.v[i] = p_[i].v;
+    st.count[i] = p_[i].count;
+    for (int a = 0; a < 3; ++a) st.cell[3 * i + a] = cold_[i].c[a];
+    st.t_last[i] = cold_[i].t_last;
+  }
+  st.counters = cnt_;
+  return st;
+}
+
+void EdmdSystem::init_grid(std::size_t N) {
+  const EdmdConfig& cfg = cfg_;
   if (cfg.d != 2 && cfg.d != 3) throw std::invalid_argument("edmd: d must be 2 or 3");
   if (!(cfg.alpha > 0.0 && cfg.alpha <= 1.0))
     throw std::invalid_argument("edmd: alpha = " + std::to_string(cfg.alpha) +
                                 ", expected 0 < alpha <= 1");
-  if (cfg.walls && rng == nullptr) throw std::invalid_argument("edmd: walls need an Rng");
-  const std::size_t N = r.size();
+  if (cfg.walls && rng_ == nullptr) throw std::invalid_argument("edmd: walls need an Rng");
   L_[0] = cfg.Lx;
   L_[1] = cfg.Ly;
   L_[2] = cfg.d == 3 ? cfg.Lz : 1.0;
@@ -68,27 +140,6 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<V
   head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
   p_.resize(N);
   cold_.resize(N);
-  for (std::size_t i = 0; i < N; ++i) {
-    Particle& q = p_[i];
-    q.r = r[i];
-    q.v = v[i];
-    if (cfg.d == 2) q.r.z = q.v.z = 0.0;
-    double* x = &q.r.x;
-    for (int a = 0; a < cfg.d; ++a) {
-      const bool periodic = a != 1 || !cfg.walls;
-      if (periodic) {
-        x[a] -= L_[a] * std::floor((x[a] - lo_[a]) / L_[a]);
-      } else if (x[a] < lo_[a] || x[a] > lo_[a] + L_[a]) {
-        throw std::invalid_argument("edmd: particle " + std::to_string(i) + " outside the walls");
-      }
-      cold_[i].c[a] =
-          std::clamp(static_cast<int>(std::floor((x[a] - lo_[a]) / w_[a])), 0, nc_[a] - 1);
-    }
-    cell_insert(static_cast<int>(i));
-  }
-  if (max_overlap() > 1e-12 * cfg.sigma)
-    throw std::invalid_argument("edmd: initial configuration has overlapping particles");
-  sort_particles();
 }
 
 void EdmdSystem::sort_particles() {
@@ -242,6 +293,7 @@ void EdmdSystem::on_collision(int i) {
     const double e1 = norm2(a.v), e2 = norm2(b.v);
     a.v -= dv;
     b.v += dv;
+    cnt_.energy_lost += 0.25 * (1.0 - alpha * alpha) * gn * gn;  // m = 1, SPEC §1 rule
     if (sampler_) {
       // Momentum dp = m Δv2 goes from 1 to 2 across r12; energy (ΔE2 − ΔE1)/2 likewise (the
       // dissipated energy is lost at the midpoint and carries no flux). See sampler.hpp.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -270,34 +271,35 @@ TEST(EdmdCooling, HaffLawAtEarlyTimes) {
   EXPECT_LT(temperature(s) / T0, 0.75);  // it did cool appreciably
 }
 
-TEST(EdmdSimulator, EquilibriumBetweenEqualWallsAndSameSeedIdentical) {
-  // Checks the full simulator between two resting walls at equal temperature with α = 1:
-  // the stationary state is the equilibrium one, so every layer has T = 1, n = n̄, u = 0 and
-  // the walls exchange no net energy. Tolerances: T relaxes within a few collision times, so
-  // its 6 block means are independent: 5 standard errors of their mean. n and u_x are slow
-  // hydrodynamic modes (diffusive relaxation time ~ h²/D ≈ 50 ≫ one block), so block means are
-  // correlated and their spread underestimates the error; they are held to 3 single-snapshot
-  // standard deviations of a layer of N_k particles, sqrt(N_k)/N_k for n and sqrt(T/N_k) for
-  // u_x (time averaging can only shrink these). A second run with the same seed must be
-  // bit-identical (DESIGN: same seed and settings give identical output).
+TEST(EdmdSimulator, EquilibriumBetweenEqualWalls) {
+  // Checks the full simulator (warm-up, steady-state test, sampling) between two resting walls
+  // at equal temperature with α = 1: the stationary state is equilibrium, so every layer has
+  // T = 1, n = n̄, u_x = 0 and the walls exchange no net energy. Tolerances: the gas energy
+  // relaxes through the walls in τ ≈ N/(wall hits per unit time) = n̄h/(n̄ sqrt(T/2π)) ≈ 7.5
+  // here, about one block (8), so the 8 block means of T are only weakly correlated (the
+  // error of their mean is underestimated by ≈ 1.5 at lag-one correlation e⁻¹): 5 standard
+  // errors of the block means (≥ 3.3 true ones). n and u_x are slow diffusive modes and are
+  // held to 3 single-snapshot standard deviations of a layer of N_k particles, 1/sqrt(N_k)
+  // for n/n̄ and sqrt(T/N_k) for u_x (time averaging can only shrink these).
   cases::Case c;
   c.name = "edmd_equilibrium";
   c.physics.alpha = 1.0;
   c.physics.T_ratio = 1.0;
   c.physics.dU = 0.0;
-  c.physics.h = 5.0;
+  c.physics.h = 3.0;
   c.physics.solid_fraction = 0.007;
-  c.sampling.layers = 5;
-  c.sampling.blocks = 6;
+  c.sampling.layers = 3;
+  c.sampling.blocks = 8;
   c.sampling.warmup_min = 5.0;
-  c.sampling.block_time = 4.0;
+  c.sampling.block_time = 8.0;
   RunOptions opt;
   opt.seed = 42;
-  opt.N = 3000;
+  opt.N = 2000;
   opt.progress = false;
   EdmdSimulator sim;
   const LayerProfiles p = sim.run(c, opt);
-  ASSERT_EQ(p.n_blocks, 6);
+  ASSERT_EQ(p.n_blocks, 8);
+  EXPECT_NE(p.meta.steady_state.find("steady at t"), std::string::npos) << p.meta.steady_state;
   for (int k = 0; k < p.n_layers; ++k) {
     const double Nk = p.mean(Field::n_particles, k);
     EXPECT_NEAR(p.mean(Field::n, k) / p.meta.n_mean, 1.0, 3.0 / std::sqrt(Nk)) << "layer " << k;
@@ -321,11 +323,51 @@ TEST(EdmdSimulator, EquilibriumBetweenEqualWallsAndSameSeedIdentical) {
   EXPECT_NEAR((e_lo + e_hi) / p.n_blocks, 0.0, 0.05 * p.wall_lo[0].hits);
   EXPECT_GT(p.meta.cost.collisions, 0);
   EXPECT_GT(p.meta.cost.particle_moves, p.meta.cost.collisions);
+}
 
-  const LayerProfiles q = EdmdSimulator().run(c, opt);
-  EXPECT_EQ(p.data, q.data);
-  EXPECT_EQ(p.meta.cost.collisions, q.meta.cost.collisions);
-  EXPECT_EQ(p.wall_lo[3].energy, q.wall_lo[3].energy);
+TEST(EdmdSimulator, ResumeFromCheckpointEqualsUninterruptedRun) {
+  // Checks DESIGN's "stopped and resumed without losing samples": a sheared inelastic run
+  // stopped after 2 of 4 blocks (checkpoint written) and resumed gives block for block the
+  // bit-identical profiles and wall fluxes of the uninterrupted run with the same seed (and
+  // the first two blocks of the stopped run equal those of the full run: same seed, same
+  // output, DESIGN).
+  cases::Case c;
+  c.name = "edmd_resume";
+  c.physics.alpha = 0.9;
+  c.physics.T_ratio = 2.0;
+  c.physics.dU = 2.0;
+  c.physics.h = 4.0;
+  c.sampling.layers = 4;
+  c.sampling.blocks = 4;
+  c.sampling.warmup_min = 2.0;
+  c.sampling.warmup_max = 200.0;
+  c.sampling.block_time = 2.0;
+  RunOptions opt;
+  opt.seed = 8;
+  opt.N = 1500;
+  opt.progress = false;
+  const LayerProfiles full = EdmdSimulator().run(c, opt);
+  const auto path = std::filesystem::temp_directory_path() / "granval_edmd_resume_test.h5";
+  std::filesystem::remove(path);
+  opt.checkpoint_path = path.string();
+  opt.stop_after_blocks = 2;
+  const LayerProfiles part = EdmdSimulator().run(c, opt);
+  ASSERT_EQ(part.n_blocks, 2);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  opt.stop_after_blocks.reset();
+  opt.resume = true;
+  const LayerProfiles rest = EdmdSimulator().run(c, opt);
+  std::filesystem::remove(path);
+  ASSERT_EQ(rest.n_blocks, 4);
+  EXPECT_EQ(rest.data, full.data);
+  for (int b = 0; b < 4; ++b) {
+    EXPECT_EQ(rest.wall_lo[b].energy, full.wall_lo[b].energy);
+    EXPECT_EQ(rest.wall_hi[b].px, full.wall_hi[b].px);
+  }
+  EXPECT_EQ(rest.meta.cost.collisions, full.meta.cost.collisions);
+  for (int f = 0; f < kFieldCount; ++f)
+    for (int k = 0; k < 2 * 4; ++k) EXPECT_EQ(part.data[f][k], full.data[f][k]);
+  EXPECT_EQ(rest.meta.steady_state, full.meta.steady_state);
 }
 
 }  // namespace

@@ -52,13 +52,33 @@ struct EdmdCounters {
   std::int64_t stale = 0;           // popped collision events whose partner had changed
   std::int64_t tc_activations = 0;  // collisions made elastic by the TC model
   std::int64_t sorts = 0;           // memory reorderings (sort_particles)
+  double energy_lost = 0.0;         // Σ energy dissipated in collisions (m = 1)
   std::int64_t events() const { return collisions + crossings + wall_hits + stale; }
+};
+
+// The complete dynamical state at a synchronisation instant (all particles at time `now`),
+// for checkpoints. A system rebuilt from it with the same config and Rng state continues
+// exactly as the original does after resync() (see EdmdSystem::resync).
+struct EdmdState {
+  double now = 0.0;
+  std::vector<Vec3> r, v;
+  std::vector<std::int64_t> count;  // per-particle collision counters
+  std::vector<std::int64_t> cell;   // 3 logical cell coordinates per particle
+  std::vector<double> t_last;       // last collision time (TC model)
+  EdmdCounters counters;
 };
 
 class EdmdSystem {
  public:
   // Positions must lie in the box and not overlap (throws std::invalid_argument otherwise).
   EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<Vec3> v, Rng* rng);
+  // Rebuilds a system from state() of another with the same config (checkpoint resume).
+  EdmdSystem(const EdmdConfig& cfg, const EdmdState& s, Rng* rng);
+
+  EdmdState state() const;  // call right after resync()
+  // Relabels the particles in cell order and predicts every event anew at time(): after it
+  // the future depends only on state(), so a run resumed from state() is identical.
+  void resync() { sort_particles(); }
 
   // Random non-overlapping positions (uniform in the box; centres within the walls) and
   // Maxwellian velocities at temperature T about u_x(y) linear from u_lo to u_hi.
@@ -120,7 +140,8 @@ class EdmdSystem {
   // Relabels the particles in cell order (so that neighbours are neighbours in memory) and
   // predicts every event anew, at now_. Done every few collisions per particle.
   void sort_particles();
-  void predict_full(int i);  // scan all neighbour cells, then schedule i
+  void init_grid(std::size_t N);  // checks cfg_, sizes the cell grid and the arrays
+  void predict_full(int i);       // scan all neighbour cells, then schedule i
   void predict_after_crossing(int i, int axis, int dir);
   void scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, Event& best) const;
   void schedule(int i);  // ev_[i] = min(cached collision, crossing/wall)
