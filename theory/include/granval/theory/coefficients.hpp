@@ -44,6 +44,8 @@ double gamma0(double alpha, int d);            // γ(α, a → 0)
 GradSolution grad_a0(double alpha, int d);     // a → 0 limit; phi holds φ*/a
 double dT_LTy(double alpha, double a, int d);  // 2 sqrt(|γ|) for γ < 0, else 0
 double dT_LTy_max(double alpha, int d);        // 2 sqrt(|γ(α, 0)|)
+// (theory: dT_LTy throws std::domain_error where grad() is not physical; the functions throw
+// std::invalid_argument for α ∉ (0, 1], d ∉ {2, 3}, a < 0 or δT* < 0.)
 // a_LTy(α, δT*) solves γ(α, a) = −δT*²/4 on [0, a_LTu]; nullopt if δT* > dT_LTy_max(α).
 std::optional<double> a_LTy(double alpha, double dT, int d);
 // Largest α at which LTy exists for δT* (dT_LTy_max(α) = δT*); nullopt if none in (0, 1).
