@@ -3,7 +3,8 @@
 // y(s) = (1/K) ∫_0^s sqrt(T) ds with T = g s² + A s + B, g = −mγ. Two evaluations:
 //  * short intervals (|s| ≤ 4 × distance of [0, s] to the nearest zero of T in the complex
 //    plane): 24-point Gauss–Legendre on [0, s]; sqrt(T) is analytic in a Bernstein ellipse of
-//    parameter ρ ≥ 2.6 around the interval, so the error is ~ρ^−48 < 1e−19 (relative);
+//    parameter ρ ≥ 2.08 around the interval (worst case: a zero at distance |s|/4 beside an
+//    end), so the error is ~ρ^−48 ≈ 5e−16 (relative) times a modest constant;
 //  * otherwise y = (Y(s) − Y(0))/K with Y an antiderivative in closed form, written so that it
 //    has no cancellation through γ → 0 and Φ → 0 (below). On long intervals Y(s) and Y(0)
 //    do not cancel, so the difference keeps full relative accuracy.

@@ -121,6 +121,25 @@ TEST(GradCoefficients, SpecReferenceValuesD3Alpha09) {
   RecordProperty("phi_over_a_typo_formula", std::to_string(phi_typo));
 }
 
+TEST(GradCoefficients, ADeltaIsWhereDeltaVanishesOnPhysicalBranch) {
+  // SPEC §4's closed form a_Δ is checked against the elimination: at a = a_Δ both Δ(γ = 0) and
+  // Q0 vanish (so γ = 0 is a root of [G.γ] and λ* = Nλ/Δ diverges); just below a_Δ the physical
+  // γ tends to 0⁺ and λ*, φ* grow like 1/(a_Δ − a). Tolerances: round-off of O(1) terms, 1e-12.
+  for (int d : {2, 3})
+    for (double al : alphas()) {
+      const double aD = gt::a_Delta(al, d);
+      const gt::GradQuadratic q = gt::grad_quadratic(al, aD, d);
+      EXPECT_NEAR(gt::grad_Delta(al, aD, 0.0, d), 0.0, 1e-12) << d << " " << al;
+      EXPECT_NEAR(q.q0, 0.0, 1e-12) << d << " " << al;
+      const gt::GradResult r1 = gt::grad(al, aD * (1 - 1e-4), d);
+      const gt::GradResult r2 = gt::grad(al, aD * (1 - 1e-6), d);
+      ASSERT_TRUE(r1.physical && r2.physical);
+      EXPECT_GT(r2.sol.gamma, 0.0);
+      EXPECT_LT(r2.sol.gamma, r1.sol.gamma);
+      EXPECT_NEAR(r2.sol.lambda / r1.sol.lambda, 100.0, 1.0) << d << " " << al;  // ∝ 1/(a_Δ − a)
+    }
+}
+
 TEST(GradCoefficients, GammaVanishesAtALTu) {
   // [§4 a_LTu] is the root of γ(α, a): |γ(a_LTu)| < 1e-12 (round-off of the quadratic root).
   for (int d : {2, 3})
