@@ -47,7 +47,7 @@ foreach(label unit validation release)
     add_executable(${t} ${tsrcs})
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${t} PRIVATE granval_lammps GTest::gtest_main granval_options)
-    if(TARGET granval_dsmc)
+    if(TARGET granval_dsmc AND NOT label STREQUAL "unit")  # cross-checks only
       target_link_libraries(${t} PRIVATE granval_dsmc)
       target_compile_definitions(${t} PRIVATE GRANVAL_HAVE_DSMC=1)
     endif()

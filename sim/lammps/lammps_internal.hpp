@@ -20,8 +20,10 @@ struct Contact {
 };
 Contact hooke_contact(double alpha, double t_c, double m = 1.0);
 
-// Default contact duration in units of σ sqrt(m/T−) and its resolution t_c/dt, used when a
-// case gives 0 (choice measured in sim/lammps/README.md and bench/RESULTS.md).
+// Default contact duration in units of σ sqrt(m/T_max), T_max the hotter wall's temperature,
+// used when a case gives lammps.contact_time = 0. Measured soft-sphere error (README.md): the
+// cooling rate of a homogeneous gas falls short of its t_c → 0 value by ≈ 0.6 t_c sqrt(T/m)/σ,
+// so 0.02 costs ≈ 1.2% at the hottest wall and less elsewhere.
 inline constexpr double kDefaultContactTimeSigma = 0.02;
 
 // Restitution measured by LAMMPS itself: two spheres (σ = 1, m = 1) approach head-on at

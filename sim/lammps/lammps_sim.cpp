@@ -152,8 +152,11 @@ LayerProfiles LammpsSimulator::run(const cases::Case& c, const RunOptions& opt) 
   const Geometry g = make_geometry(ph, sigma);
   // Cross-section Lx = Lz such that N particles give n̄ in the slab.
   const double L = std::sqrt(static_cast<double>(N) / (g.n_mean * g.h));
-  const double t_c =
-      c.lammps.contact_time > 0.0 ? c.lammps.contact_time : kDefaultContactTimeSigma * sigma;
+  // Default contact time: a fixed fraction of σ/sqrt(T_max/m), the crossing time of a thermal
+  // particle at the hotter wall, since the soft-sphere error grows as t_c sqrt(T/m)/σ.
+  const double t_c = c.lammps.contact_time > 0.0
+                         ? c.lammps.contact_time
+                         : kDefaultContactTimeSigma * sigma / std::sqrt(std::max(g.T_lo, g.T_hi));
   const double spc = c.lammps.steps_per_contact;
   const double dt = t_c / spc;
   const auto steps_of = [dt](double t) { return std::max<std::int64_t>(1, std::llround(t / dt)); };

@@ -159,5 +159,45 @@ TEST(LammpsDriver, WallShearStressEqualsBulkPxy) {
   EXPECT_NEAR(n / p.meta.n_mean, 1.0, 1e-12);
 }
 
+TEST(LammpsDriver, CollisionalPressureMatchesEnskog) {
+  // The per-atom virial path (compute stress/atom → sampler) must give the collisional part of
+  // the pressure with the right sign and size: for hard spheres in homogeneous cooling,
+  // p/(nT) − 1 = 2(1+α) φ χ(φ) with χ = (1 − φ/2)/(1 − φ)³ (Enskog; = 0.0271 at α = 0.9,
+  // φ = 0.007). Tolerance: 4 standard errors of the block means, but at least 10% of the
+  // collisional part, which covers the soft-sphere shortfall at this t_c (≈ 0.6 t_c sqrt(T/m)/σ
+  // = 3%, README.md) and O(φ²) and Sonine terms left out of the formula.
+  cases::Case c;
+  c.name = "lammps_unit_hcs";
+  c.physics.alpha = 0.9;
+  c.physics.walls = false;
+  c.physics.T_ratio = 1.0;
+  c.physics.h = 15.0;
+  c.sampling.layers = 5;
+  c.sampling.blocks = 4;
+  c.sampling.warmup_min = 0.5;
+  c.sampling.block_time = 1.0;
+  c.lammps.N = 2000;
+  const double phi = c.physics.solid_fraction;
+  c.lammps.contact_time = 0.05 * 6.0 * std::numbers::sqrt2 * phi;
+  RunOptions opt;
+  opt.seed = 5;
+  opt.progress = false;
+  const LayerProfiles p = make_lammps()->run(c, opt);
+  std::vector<double> r(p.n_blocks, 0.0);
+  for (int b = 0; b < p.n_blocks; ++b) {
+    for (int k = 0; k < p.n_layers; ++k) {
+      const double P = p.at(Field::Pxx, b, k) + p.at(Field::Pyy, b, k) + p.at(Field::Pzz, b, k);
+      r[b] += (P / (3.0 * p.at(Field::n, b, k) * p.at(Field::T, b, k)) - 1.0) / p.n_layers;
+    }
+  }
+  double m = 0, v = 0;
+  for (double x : r) m += x / r.size();
+  for (double x : r) v += (x - m) * (x - m);
+  const double se = std::sqrt(v / (r.size() - 1) / r.size());
+  const double chi = (1.0 - 0.5 * phi) / std::pow(1.0 - phi, 3);
+  const double enskog = 2.0 * (1.0 + 0.9) * phi * chi;
+  EXPECT_NEAR(m, enskog, std::max(4.0 * se, 0.1 * enskog));
+}
+
 }  // namespace
 }  // namespace granval::sim::lammps
