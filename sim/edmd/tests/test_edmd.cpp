@@ -202,6 +202,55 @@ TEST(EdmdEquilibrium, MaxwellianAndEnskogPressure) {
   EXPECT_LT(ze, 0.1 * z_cs);  // the test resolves the collisional part
 }
 
+TEST(EdmdEquilibrium, DisksConserveEnergyAndGiveHendersonPressure) {
+  // Checks d = 2 (disks): elastic periodic gas at area fraction φ = 0.05 conserves energy to
+  // round-off and has the virial pressure p/(nT) = 1 + (π/2) n σ² g(σ) = 1 + 2φ g(σ)
+  // (φ = π n σ²/4) with Henderson's g(σ) = (1 − 7φ/16)/(1 − φ)² (accurate to < 0.1% in p at
+  // this density). Tolerance: 4 standard errors of 8 block means.
+  const double phi = 0.05;
+  const std::int64_t N = 3000;
+  EdmdConfig cfg;
+  cfg.d = 2;
+  cfg.sigma = sigma_for_solid_fraction(2, phi);
+  cfg.walls = false;
+  const double n = n_sigma_for_unit_mfp(2) / cfg.sigma;
+  cfg.Lx = cfg.Ly = std::sqrt(N / n);
+  Rng rng(13);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng, r, v);
+  EdmdSystem s(cfg, r, v, &rng);
+  const double E0 = s.kinetic_energy();
+  s.run_until(5.0);
+  const double area = cfg.Lx * cfg.Ly;
+  std::vector<double> z;
+  for (int b = 0; b < 8; ++b) {
+    // Pressure from the sampler in 2D: slab "height" Ly, unit depth (n̄ per unit area).
+    LayerSampler sampler(2, cfg.Ly, 1, N / area, N);
+    s.set_sampler(&sampler);
+    for (int k = 1; k <= 20; ++k) {
+      s.run_until(5.0 + (b * 20 + k) * 0.2);
+      for (std::size_t i = 0; i < s.size(); ++i) sampler.add(s.position(i).y, s.velocity(i));
+      sampler.end_snapshot();
+    }
+    LayerProfiles out;
+    out.resize(1, 1);
+    sampler.end_block(20 * 0.2, 0, out);
+    const double p = 0.5 * (out.at(Field::Pxx, 0, 0) + out.at(Field::Pyy, 0, 0));
+    z.push_back(p / (out.at(Field::n, 0, 0) * out.at(Field::T, 0, 0)) - 1.0);
+    EXPECT_EQ(out.at(Field::Pzz, 0, 0), 0.0);
+  }
+  double m = 0, s2 = 0;
+  for (double a : z) m += a / z.size();
+  for (double a : z) s2 += (a - m) * (a - m);
+  const double err = std::sqrt(s2 / (z.size() - 1) / z.size());
+  const double z_h = 2.0 * phi * (1.0 - 7.0 * phi / 16.0) / std::pow(1.0 - phi, 2);
+  EXPECT_NEAR(m, z_h, 4.0 * err) << "p/(nT) − 1 = " << m << " ± " << err << ", Henderson " << z_h;
+  EXPECT_LT(err, 0.1 * z_h);
+  EXPECT_NEAR(s.kinetic_energy() / E0 - 1.0, 0.0, 1e-11);  // round-off, as in 3D
+  EXPECT_LE(s.max_overlap(), 1e-10 * cfg.sigma);
+  for (std::size_t i = 0; i < s.size(); ++i) ASSERT_EQ(s.velocity(i).z, 0.0);
+}
+
 TEST(EdmdSampler, HeatFluxGalileanInvariant) {
   // Checks the collisional heat flux convention (sampler.hpp: lab-frame dE, peculiar q): an
   // elastic equilibrium gas at φ = 0.05 moving as a whole with u = (5, 0, 0) has q = 0 and
