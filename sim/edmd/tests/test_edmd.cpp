@@ -251,6 +251,39 @@ TEST(EdmdEquilibrium, DisksConserveEnergyAndGiveHendersonPressure) {
   for (std::size_t i = 0; i < s.size(); ++i) ASSERT_EQ(s.velocity(i).z, 0.0);
 }
 
+TEST(EdmdTcModel, RecentPartnersCollideElastically) {
+  // Checks the TC model (Luding & McNamara; README): with t_c longer than the run, every
+  // collision after a particle's first one is elastic, so once all particles have collided
+  // the energy stays constant (to round-off, as in EdmdConservation), and the activations are
+  // counted. Without the model the same gas keeps cooling (control).
+  const std::int64_t N = 1000;
+  EdmdConfig cfg = periodic_cube(N, 0.02, 0.5);
+  cfg.tc_model = true;
+  cfg.t_c = 1e9;
+  Rng rng(21);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng, r, v);
+  EdmdSystem s(cfg, r, v, &rng);
+  s.run_until(15.0);  // ~20 collisions per particle: all have collided (P(none) ~ e^-20)
+  const double E1 = s.kinetic_energy();
+  const auto a1 = s.counters().tc_activations;
+  const auto c1 = s.counters().collisions;
+  s.run_until(20.0);
+  EXPECT_NEAR(s.kinetic_energy() / E1 - 1.0, 0.0, 1e-12);
+  // Every collision in the second interval was made elastic by the model.
+  EXPECT_EQ(s.counters().tc_activations - a1, s.counters().collisions - c1);
+  EXPECT_GT(s.counters().collisions - c1, 1000);
+  cfg.tc_model = false;
+  Rng rng2(21);
+  EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng2, r, v);
+  EdmdSystem u(cfg, r, v, &rng2);
+  u.run_until(15.0);
+  const double F1 = u.kinetic_energy();
+  u.run_until(20.0);
+  EXPECT_LT(u.kinetic_energy(), 0.9 * F1);
+  EXPECT_EQ(u.counters().tc_activations, 0);
+}
+
 TEST(EdmdSampler, HeatFluxGalileanInvariant) {
   // Checks the collisional heat flux convention (sampler.hpp: lab-frame dE, peculiar q): an
   // elastic equilibrium gas at φ = 0.05 moving as a whole with u = (5, 0, 0) has q = 0 and
