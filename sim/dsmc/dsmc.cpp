@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -29,13 +30,14 @@
 #include "granval/sim/thermal_wall.hpp"
 
 namespace granval::sim {
+namespace detail {
 namespace {
 
-constexpr int kSubBlocks = 8;           // sub-blocks per steady-state test block
-constexpr int kMinPerCell = 8;          // fewer simulated particles per cell: cells widened
-constexpr int kDefaultSampleSteps = 4;  // snapshot every 4 steps when sample_interval = 0
-constexpr int kHistPerCell = 64;        // fine density histogram bins per cell (re-binning)
-constexpr int kLutPerCell = 8;          // cell lookup table bins per cell
+constexpr int kSubBlocks = 8;         // sub-blocks per steady-state test block
+constexpr int kMinPerCell = 8;        // fewer simulated particles per cell: cells widened
+constexpr int kHistPerCell = 64;      // fine density histogram bins per cell (re-binning)
+constexpr int kLutPerCell = 8;        // cell lookup table: bins per cell, at least
+constexpr int kLutMaxBins = 1 << 22;  // … and bins in all, at most
 constexpr const char* kCheckpointKind = "dsmc/1";
 
 enum Phase : int { kWarmup = 0, kTest = 1, kSampling = 2, kDone = 3 };
@@ -43,6 +45,8 @@ enum Phase : int { kWarmup = 0, kTest = 1, kSampling = 2, kDone = 3 };
 double cpu_seconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }
+
+}  // namespace
 
 class Engine {
  public:
@@ -188,6 +192,23 @@ class Engine {
     return p;
   }
 
+  // Benchmark hooks (DsmcStepper): fresh state, then whole steps of the run's kind.
+  void bench_init() { init(); }
+  void bench_advance(double time, bool sample) {
+    rebin();
+    if (!sample) {
+      run_segment(time, nullptr, 0);
+      return;
+    }
+    LayerProfiles scratch;
+    scratch.resize(1, layers_);
+    run_segment(time, &scratch, 0);
+  }
+  std::int64_t moves() const { return moves_; }
+  std::int64_t collisions() const { return collisions_; }
+  int cells() const { return M_; }
+  double dt() const { return dt_; }
+
  private:
   static std::string fmt(double x) {
     char b[32];
@@ -255,13 +276,11 @@ class Engine {
     ci_.assign(n, 0);
   }
 
-  // Cell of height y: lookup table, then a short forward walk over the (non-uniform) edges.
+  // Cell of height y: a lookup table whose bins are at most half the narrowest cell wide, so a
+  // bin holds at most one cell edge and one comparison finishes the search.
   int cell_of(double y) const {
-    int b = static_cast<int>((y - g_.y_lo) * lut_scale_);
-    b = std::clamp(b, 0, static_cast<int>(lut_.size()) - 1);
-    int k = lut_[b];
-    while (k < M_ - 1 && y >= edges_[k + 1]) ++k;
-    return k;
+    const int b = std::clamp(static_cast<int>((y - g_.y_lo) * lut_scale_), 0, lut_bins_ - 1);
+    return lut_[b] + (y >= lut_next_[b] ? 1 : 0);
   }
 
   // New collision cells from the current particle positions (equal counts per cell), and the
@@ -297,13 +316,21 @@ class Engine {
     }
     width_.resize(M_);
     for (int j = 0; j < M_; ++j) width_[j] = edges_[j + 1] - edges_[j];
-    const int L = kLutPerCell * M_;
-    lut_.assign(L, 0);
-    lut_scale_ = L / g_.h;
-    for (int b = 0, k = 0; b < L; ++b) {
+    double wmin = g_.h;
+    for (int j = 0; j < M_; ++j) wmin = std::min(wmin, width_[j]);
+    lut_bins_ = static_cast<int>(std::min(std::ceil(2.0 * g_.h / wmin), double(kLutMaxBins)));
+    lut_bins_ = std::max(lut_bins_, kLutPerCell * M_);
+    if (2.0 * g_.h / wmin > kLutMaxBins)
+      throw std::runtime_error("dsmc: case " + c_.name + ": a collision cell narrower than " +
+                               fmt(2.0 * g_.h / kLutMaxBins) + " (density spike?)");
+    lut_.assign(lut_bins_, 0);
+    lut_next_.assign(lut_bins_, 0.0);
+    lut_scale_ = lut_bins_ / g_.h;
+    for (int b = 0, k = 0; b < lut_bins_; ++b) {
       const double ylo = g_.y_lo + b / lut_scale_;
       while (k < M_ - 1 && edges_[k + 1] <= ylo) ++k;
       lut_[b] = k;
+      lut_next_[b] = k < M_ - 1 ? edges_[k + 1] : std::numeric_limits<double>::infinity();
     }
     // Per-cell n and T → ν = c̄/λ (λ = n̄/n in λ̄ units; c̄ = sqrt(8T/π) for d = 3,
     // sqrt(πT/2) for d = 2), and the initial majorant of |g|.
@@ -331,7 +358,7 @@ class Engine {
     dt_ = c_.dsmc.dt_per_tcoll / nu_max;
     sample_every_ = c_.sampling.sample_interval > 0
                         ? std::max<std::int64_t>(1, std::llround(c_.sampling.sample_interval / dt_))
-                        : kDefaultSampleSteps;
+                        : std::max<std::int64_t>(1, std::llround(0.5 / c_.dsmc.dt_per_tcoll));
   }
 
   // Re-emission of a particle that left [y_lo, y_hi] during the step: the wall kernel acts at
@@ -360,24 +387,36 @@ class Engine {
 
   // Free flight of every particle for tau (walls or periodic wrap); with count, also the
   // cell index and the per-cell counts for the sort.
+  // Raw pointers and local copies in the hot loops: stores through int/int64 pointers could
+  // otherwise alias members (lut_bins_, moves_) and force reloads every iteration.
   template <bool kCount>
   void move(double tau) {
-    const double ylo = g_.y_lo, yhi = g_.y_hi, h = g_.h;
-    for (std::int64_t i = 0; i < N_; ++i) {
-      double yy = y_[i] + vy_[i] * tau;
-      if (yy < ylo || yy > yhi) {
-        if (g_.walls) {
+    const double ylo = g_.y_lo, yhi = g_.y_hi, h = g_.h, scale = lut_scale_;
+    const bool walls = g_.walls;
+    const int bmax = lut_bins_ - 1;
+    double* __restrict y = y_.data();
+    const double* __restrict vy = vy_.data();
+    const int* __restrict lut = lut_.data();
+    const double* __restrict next = lut_next_.data();
+    std::int32_t* __restrict ci = ci_.data();
+    std::int64_t* __restrict count = count_.data();
+    const std::int64_t n = N_;
+    for (std::int64_t i = 0; i < n; ++i) {
+      double yy = y[i] + vy[i] * tau;
+      if (yy < ylo || yy > yhi) [[unlikely]] {
+        if (walls) {
           yy = wall_flight(i, tau);
         } else {
           yy -= h * std::floor((yy - ylo) / h);
           if (yy >= yhi) yy = ylo;  // round-off at the seam
         }
       }
-      y_[i] = yy;
+      y[i] = yy;
       if constexpr (kCount) {
-        const int k = cell_of(yy);
-        ci_[i] = k;
-        ++count_[k + 1];
+        const int b = std::min(static_cast<int>((yy - ylo) * scale), bmax);  // yy >= ylo
+        const int k = lut[b] + (yy >= next[b] ? 1 : 0);
+        ci[i] = k;
+        ++count[k + 1];
       }
     }
   }
@@ -396,9 +435,16 @@ class Engine {
     // 2. counting sort into cells
     for (int k = 0; k < M_; ++k) count_[k + 1] += count_[k];
     start_ = count_;
-    for (std::int64_t i = 0; i < N_; ++i) {
-      const std::int64_t p = count_[ci_[i]]++;
-      by_[p] = y_[i], bvx_[p] = vx_[i], bvy_[p] = vy_[i], bvz_[p] = vz_[i];
+    {
+      std::int64_t* __restrict off = count_.data();
+      const std::int32_t* __restrict ci = ci_.data();
+      const double* __restrict y = y_.data(), * __restrict vx = vx_.data(), * __restrict vy = vy_.data(), * __restrict vz = vz_.data();
+      double* __restrict by = by_.data(), * __restrict bvx = bvx_.data(), * __restrict bvy = bvy_.data(), * __restrict bvz = bvz_.data();
+      const std::int64_t n = N_;
+      for (std::int64_t i = 0; i < n; ++i) {
+        const std::int64_t p = off[ci[i]]++;
+        by[p] = y[i], bvx[p] = vx[i], bvy[p] = vy[i], bvz[p] = vz[i];
+      }
     }
     y_.swap(by_), vx_.swap(bvx_), vy_.swap(bvy_), vz_.swap(bvz_);
     // 3. collisions
@@ -432,8 +478,14 @@ class Engine {
         const double u = rng_.uniform();
         cth = std::sqrt(u);
         const double sth = std::sqrt(1.0 - u);
-        const double phi = 2.0 * std::numbers::pi * rng_.uniform();
-        const double cp = std::cos(phi), sp = std::sin(phi);
+        // Uniform azimuth without sin/cos: a uniform point in the unit disk, angle doubled.
+        double a1, a2, r2;
+        do {
+          a1 = 2.0 * rng_.uniform() - 1.0;
+          a2 = 2.0 * rng_.uniform() - 1.0;
+          r2 = a1 * a1 + a2 * a2;
+        } while (r2 > 1.0 || r2 == 0.0);
+        const double cp = (a1 * a1 - a2 * a2) / r2, sp = 2.0 * a1 * a2 / r2;
         const double sign = std::copysign(1.0, gzn);
         const double a = -1.0 / (sign + gzn), b = gxn * gyn * a;
         const double e1x = 1.0 + sign * gxn * gxn * a, e1y = sign * b, e1z = -sign * gxn;
@@ -594,7 +646,7 @@ class Engine {
     m.cost.collisions = collisions_;
     m.cost.particle_moves = moves_;
     // y, v_x, v_y, v_z and their sort buffers (8 doubles) plus the cell index (int32).
-    m.cost.bytes_per_particle = 8.0 * sizeof(double) + sizeof(std::int32_t);
+    m.cost.bytes_per_particle = DsmcStepper::bytes_per_particle();
   }
 
   std::string fingerprint() const {
@@ -711,10 +763,12 @@ class Engine {
   int M_ = 1;
   std::vector<double> edges_, width_, gmax_;
   std::vector<int> lut_;
+  std::vector<double> lut_next_;  // upper edge of the cell lut_[b]
+  int lut_bins_ = 1;
   double lut_scale_ = 1;
   std::vector<std::int64_t> count_, start_;
   double dt_ = 0;
-  std::int64_t sample_every_ = kDefaultSampleSteps;
+  std::int64_t sample_every_ = 1;  // default: every ½ shortest collision time
   // run state
   double t_ = 0, warmup_time_ = 0;
   int phase_ = kWarmup, blocks_done_ = 0, tests_ = 0;
@@ -733,11 +787,37 @@ class Engine {
   DsmcDiagnostics diag_;
 };
 
-}  // namespace
+}  // namespace detail
 
 LayerProfiles DsmcSimulator::run(const cases::Case& c, const RunOptions& opt) {
-  Engine e(c, opt);
+  detail::Engine e(c, opt);
   return e.run(diag_);
+}
+
+DsmcStepper::DsmcStepper(const cases::Case& c, const RunOptions& opt)
+    : case_(std::make_unique<cases::Case>(c)), opt_(std::make_unique<RunOptions>(opt)) {
+  opt_->progress = false;
+  e_ = std::make_unique<detail::Engine>(*case_, *opt_);
+  e_->bench_init();
+}
+DsmcStepper::~DsmcStepper() = default;
+void DsmcStepper::advance(double time, bool sample) {
+  e_->bench_advance(time, sample);
+}
+std::int64_t DsmcStepper::moves() const {
+  return e_->moves();
+}
+std::int64_t DsmcStepper::collisions() const {
+  return e_->collisions();
+}
+int DsmcStepper::cells() const {
+  return e_->cells();
+}
+double DsmcStepper::dt() const {
+  return e_->dt();
+}
+double DsmcStepper::bytes_per_particle() {
+  return 8.0 * sizeof(double) + sizeof(std::int32_t);
 }
 
 std::unique_ptr<Simulator> make_dsmc() {

@@ -6,6 +6,7 @@
 // defaults: sim/dsmc/README.md.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -38,5 +39,31 @@ class DsmcSimulator final : public Simulator {
 };
 
 std::unique_ptr<Simulator> make_dsmc();
+
+namespace detail {
+class Engine;
+}
+
+// The DSMC engine without the run protocol (no steady-state detection, blocks or output), for
+// benchmarks and profiles: initialised like run(), then advanced by whole time steps.
+class DsmcStepper {
+ public:
+  DsmcStepper(const cases::Case& c, const RunOptions& opt);
+  ~DsmcStepper();
+  // Re-bins the cells, then advances by at least `time`; with sample, takes snapshots as a
+  // sampling block does.
+  void advance(double time, bool sample);
+  std::int64_t moves() const;       // particle advances so far
+  std::int64_t collisions() const;  // binary collisions so far
+  int cells() const;
+  double dt() const;
+  // Particle storage: y, v_x, v_y, v_z and their sort buffers (8 doubles) + cell index.
+  static double bytes_per_particle();
+
+ private:
+  std::unique_ptr<cases::Case> case_;
+  std::unique_ptr<RunOptions> opt_;
+  std::unique_ptr<detail::Engine> e_;
+};
 
 }  // namespace granval::sim

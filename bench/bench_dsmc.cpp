@@ -1,0 +1,75 @@
+// DSMC cost (results in bench/RESULTS.md, section DSMC): particle moves and collisions per
+// CPU second, measured with std::clock() around the timed loop (one core), and the storage per
+// particle. Two workloads:
+//   SystemA:        SPEC §7 system A (d = 3, α = 0.9, T+/T− = 10, ΔU = 5.5, h = 15),
+//                   N = 2×10⁵, default knobs (cells λ/3, dt = 0.2 τ_min, snapshot every 4 steps);
+//   ElasticCouette: α = 1, equal walls, ΔU = 2, dt = 0.05 τ_min so that collisions are ≈ 2.4%
+//                   of moves (the SPARTA comparison workload), snapshot every 4 steps.
+// Each starts from the run's initial state, is advanced 20 time units untimed, then timed in
+// chunks of 2 time units (re-binning at each chunk, as a run does at each block).
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+
+#include "granval/sim/dsmc.hpp"
+
+using namespace granval;
+
+namespace {
+
+cases::Case system_A() {
+  cases::Case c;
+  c.name = "system_A";
+  c.physics.d = 3;
+  c.physics.alpha = 0.9;
+  c.physics.T_ratio = 10.0;
+  c.physics.dU = 5.5;
+  c.physics.h = 15.0;
+  return c;
+}
+
+cases::Case elastic_couette() {
+  cases::Case c;
+  c.name = "elastic_couette";
+  c.physics.d = 3;
+  c.physics.alpha = 1.0;
+  c.physics.T_ratio = 1.0;
+  c.physics.dU = 2.0;
+  c.physics.h = 15.0;
+  c.dsmc.dt_per_tcoll = 0.05;
+  return c;
+}
+
+void run(benchmark::State& state, const cases::Case& c) {
+  sim::RunOptions o;
+  o.N = state.range(0);
+  o.seed = 1;
+  sim::DsmcStepper s(c, o);
+  s.advance(20.0, false);
+  const auto m0 = s.moves(), c0 = s.collisions();
+  const std::clock_t t0 = std::clock();
+  for (auto _ : state) s.advance(2.0, true);
+  const double cpu = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+  const double moves = static_cast<double>(s.moves() - m0);
+  const double coll = static_cast<double>(s.collisions() - c0);
+  state.counters["moves_per_cpu_s"] = moves / cpu;
+  state.counters["collisions_per_cpu_s"] = coll / cpu;
+  state.counters["collisions_per_move"] = coll / moves;
+  state.counters["bytes_per_particle"] = sim::DsmcStepper::bytes_per_particle();
+  state.counters["cells"] = s.cells();
+  state.counters["dt"] = s.dt();
+}
+
+void BM_DsmcSystemA(benchmark::State& state) {
+  run(state, system_A());
+}
+void BM_DsmcElasticCouette(benchmark::State& state) {
+  run(state, elastic_couette());
+}
+
+}  // namespace
+
+BENCHMARK(BM_DsmcSystemA)->Arg(200000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_DsmcElasticCouette)->Arg(200000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+
+BENCHMARK_MAIN();
