@@ -129,7 +129,7 @@ double complex_onset_a2(const GradConst& k) {
 
 // The 5×5 linear system [B.4–B.8] for (η*, λ*, θ_x, θ_y, ψ = φ*/a) at given γ, with [B.4] and
 // [B.7] divided by a: nonsingular at a = 0 (SPEC §4 pitfall), identical to [B.4–B.8] for a > 0.
-GradSolution solve_linear(const GradConst& k, double a, double g) {
+GradSolution solve_linear(const GradConst& k, double a, double g, double* psi = nullptr) {
   const double c = k.c, a2 = a * a, dd = k.d;
   Eigen::Matrix<double, 5, 5> M;
   Eigen::Matrix<double, 5, 1> rhs;
@@ -143,7 +143,65 @@ GradSolution solve_linear(const GradConst& k, double a, double g) {
   const Eigen::PartialPivLU<Eigen::Matrix<double, 5, 5>> lu(M);
   Eigen::Matrix<double, 5, 1> x = lu.solve(rhs);
   x += lu.solve(rhs - M * x);  // one step of iterative refinement
+  if (psi) *psi = x(4);
   return {g, x(0), x(1), x(2), x(3), a * x(4)};
+}
+
+// Newton polish of the full system [B.4]/a, [B.5], [B.6], [B.7]/a, [B.8], [G.γ] in
+// x = (η*, λ*, θ_x, θ_y, ψ, γ). Near a_Δ the system is ill-conditioned (λ* ∝ 1/(a_Δ − a)) and
+// the separately computed γ and λ* satisfy [G.γ] only to ~ε/(1 − a/a_Δ); a Newton step with a
+// backward-stable solve (fixed-precision iterative refinement) restores residuals at round-off
+// relative to the equations' terms for a ≤ a_Δ(1 − 1e-6). Closer to a_Δ the Jacobian is too
+// nearly singular and the [G.γ] residual grows (1e-10 at 1 − a/a_Δ = 1e-8; README). A step is
+// kept only if it lowers the largest residual.
+GradSolution polish(const GradConst& k, double a, const GradSolution& s0, double psi0) {
+  const double c = k.c, a2 = a * a, dd = k.d, h = 0.5 * k.c0 * dd * k.zeta;
+  using V6 = Eigen::Matrix<double, 6, 1>;
+  auto F = [&](const V6& x, V6& scale) {
+    const double eta = x(0), lam = x(1), tx = x(2), ty = x(3), psi = x(4), g = x(5);
+    V6 f;
+    f << ty - k.bb1 * eta - 2 * c * g * psi, k.bb1 * tx - 2 * a2 * eta + 2 * c * g * lam - k.b1,
+        k.bb1 * ty + 6 * c * g * lam - k.b1, (dd + 4) * (eta + c * lam) - (dd + 2) * k.b2 * psi,
+        0.5 * (dd + 4) * ty - 0.5 * (dd + 2) * k.b2 * lam + c * a2 * psi - 1.0,
+        g * lam - k.c0 * eta * a2 + h;
+    scale << std::abs(ty) + std::abs(k.bb1 * eta) + std::abs(2 * c * g * psi),
+        std::abs(k.bb1 * tx) + std::abs(2 * a2 * eta) + std::abs(2 * c * g * lam) + std::abs(k.b1),
+        std::abs(k.bb1 * ty) + std::abs(6 * c * g * lam) + std::abs(k.b1),
+        std::abs((dd + 4) * eta) + std::abs((dd + 4) * c * lam) + std::abs((dd + 2) * k.b2 * psi),
+        std::abs(0.5 * (dd + 4) * ty) + std::abs(0.5 * (dd + 2) * k.b2 * lam) +
+            std::abs(c * a2 * psi) + 1.0,
+        std::abs(g * lam) + std::abs(k.c0 * eta * a2) + std::abs(h);
+    return f;
+  };
+  auto worst = [&](const V6& x) {
+    V6 sc;
+    const V6 f = F(x, sc);
+    double w = 0;
+    for (int i = 0; i < 6; ++i) w = std::max(w, sc(i) > 0 ? std::abs(f(i)) / sc(i) : 0.0);
+    return w;
+  };
+  V6 x;
+  x << s0.eta, s0.lambda, s0.theta_x, s0.theta_y, psi0, s0.gamma;
+  double w = worst(x);
+  for (int it = 0; it < 3 && w > 1e-16; ++it) {
+    const double lam = x(1), psi = x(4), g = x(5);
+    Eigen::Matrix<double, 6, 6> J;
+    // columns: η*, λ*, θ_x, θ_y, ψ, γ
+    J << -k.bb1, 0, 0, 1, -2 * c * g, -2 * c * psi,               //
+        -2 * a2, 2 * c * g, k.bb1, 0, 0, 2 * c * lam,             //
+        0, 6 * c * g, 0, k.bb1, 0, 6 * c * lam,                   //
+        dd + 4, (dd + 4) * c, 0, 0, -(dd + 2) * k.b2, 0,          //
+        0, -0.5 * (dd + 2) * k.b2, 0, 0.5 * (dd + 4), c * a2, 0,  //
+        -k.c0 * a2, g, 0, 0, 0, lam;
+    V6 sc;
+    const V6 dx = J.fullPivLu().solve(-F(x, sc));
+    const V6 xn = x + dx;
+    const double wn = worst(xn);
+    if (!(wn < w)) break;
+    x = xn;
+    w = wn;
+  }
+  return {x(5), x(0), x(1), x(2), x(3), a * x(4)};
 }
 
 double gamma0_of(const GradConst& k) {
@@ -261,7 +319,9 @@ GradResult grad(double alpha, double a, int d) {
   }
   const auto g = physical_gamma(k, a, res.why);
   if (!g) return res;
-  res.sol = solve_linear(k, a, *g);
+  double psi = 0;
+  const GradSolution lin = solve_linear(k, a, *g, &psi);
+  res.sol = polish(k, a, lin, psi);
   const Polys P = polys(k, a);
   const double Delta = (P.D2 * *g + P.D1) * *g + P.D0;
   if (!(Delta > 0.0) || !(res.sol.lambda > 0.0)) {

@@ -137,6 +137,13 @@ TEST(GradCoefficients, ADeltaIsWhereDeltaVanishesOnPhysicalBranch) {
       EXPECT_GT(r2.sol.gamma, 0.0);
       EXPECT_LT(r2.sol.gamma, r1.sol.gamma);
       EXPECT_NEAR(r2.sol.lambda / r1.sol.lambda, 100.0, 1.0) << d << " " << al;  // ∝ 1/(a_Δ − a)
+      // Residuals stay at round-off down to 1 − a/a_Δ = 1e-6 (Newton polish of the full system).
+      for (const gt::GradResult* r : {&r1, &r2}) {
+        const double a = (r == &r1) ? aD * (1 - 1e-4) : aD * (1 - 1e-6);
+        const gt::GradResiduals res = gt::grad_residuals(al, a, d, r->sol);
+        for (double x : {res.b4, res.b5, res.b6, res.b7, res.b8, res.g_gamma})
+          EXPECT_LT(x, 1e-12) << d << " " << al << " " << a;
+      }
     }
 }
 
