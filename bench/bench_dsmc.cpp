@@ -69,7 +69,7 @@ void BM_DsmcElasticCouette(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_DsmcSystemA)->Arg(200000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
-BENCHMARK(BM_DsmcElasticCouette)->Arg(200000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_DsmcSystemA)->Arg(200000)->Arg(20000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_DsmcElasticCouette)->Arg(200000)->Arg(20000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 
 BENCHMARK_MAIN();
