@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "granval/theory/coefficients.hpp"
 #include "granval/validation/fit.hpp"
 
 namespace granval::validation {

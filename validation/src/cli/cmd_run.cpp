@@ -1,8 +1,76 @@
-// Placeholder until this command is built; replaced by its owner.
+// granval run CASE.toml --method M: simulate one case, store its profiles, measure them
+// (validation::measure) and print a one-line summary or one JSON object (run_json.hpp).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
 #include "commands.hpp"
+#include "granval/cases/load.hpp"
+#include "granval/sim/h5io.hpp"
+#include "granval/sim/simulator.hpp"
+#include "granval/validation/measure.hpp"
+#include "granval/validation/run_json.hpp"
+#include "granval/validation/summary.hpp"
+
 namespace granval::cli {
-Command add_run(CLI::App& app) {
-  auto* sub = app.add_subcommand("run", "(not built yet)");
-  return {sub, []() -> int { throw UsageError("granval run: not built yet"); }};
+namespace {
+
+struct RunArgs {
+  std::string case_path, method = "dsmc", out, checkpoint;
+  std::uint64_t seed = 1;
+  std::optional<std::int64_t> N;
+  bool json = false, resume = false, quiet = false;
+};
+
+int run_case(const RunArgs& a) {
+  if (!std::filesystem::exists(a.case_path))
+    throw UsageError(fmt::format("granval run: {}: no such file", a.case_path));
+  if (a.resume && a.checkpoint.empty())
+    throw UsageError("granval run: --resume needs --checkpoint FILE");
+  if (a.N && *a.N <= 0) throw UsageError(fmt::format("granval run: --N = {}, expected > 0", *a.N));
+  const cases::Case c = cases::load_case(a.case_path);  // CaseError → exit 2 in main
+  std::unique_ptr<sim::Simulator> simulator;
+  try {
+    simulator = sim::make_simulator(a.method);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("granval run: --method: ") + e.what());
+  }
+  sim::RunOptions opt;
+  opt.seed = a.seed;
+  opt.N = a.N;
+  opt.checkpoint_path = a.checkpoint;
+  opt.resume = a.resume;
+  opt.progress = !a.quiet;
+  const sim::LayerProfiles p = simulator->run(c, opt);
+  if (!a.out.empty()) sim::write_profiles(a.out, p);
+  const validation::Measured m = validation::measure(p);
+  if (a.json)
+    std::printf("%s\n", validation::run_json(m).dump().c_str());
+  else
+    std::printf("%s\n", validation::summary_line(m).c_str());
+  return 0;
 }
+
+}  // namespace
+
+Command add_run(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* sub = app.add_subcommand("run", "Simulate one case, measure it, print a summary or JSON");
+  sub->add_option("case", args->case_path, "case file (TOML)")->required();
+  sub->add_option("--method", args->method, "simulator: dsmc, edmd or lammps")
+      ->capture_default_str();
+  sub->add_option("--seed", args->seed, "random seed")->capture_default_str();
+  sub->add_option("--N", args->N, "particle number (overrides the case)");
+  sub->add_option("--out", args->out, "write the layer profiles to this HDF5 file");
+  sub->add_flag("--json", args->json, "print one JSON object (validation/README.md)");
+  sub->add_option("--checkpoint", args->checkpoint, "checkpoint file");
+  sub->add_flag("--resume", args->resume, "continue from --checkpoint if it exists");
+  sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  return {sub, [args]() { return run_case(*args); }};
+}
+
 }  // namespace granval::cli
