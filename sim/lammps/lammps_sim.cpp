@@ -336,8 +336,14 @@ LayerProfiles LammpsSimulator::run(const cases::Case& c, const RunOptions& opt) 
   m.cost.cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   m.cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   m.cost.particles = N;
-  // Collisions over the sampled part only (census estimate: contacts seen × (2 t_c spacing)).
-  m.cost.collisions = census > 0 ? contacts_total / 2 : 0;
+  // Collisions (pairs) over the whole run, from the census: with N r t_c atoms in contact at a
+  // census every 4 s_c steps ≈ 2 t_c, the atoms counted equal the pair collisions of the
+  // sampled steps; scaled to all steps (warm-up included). An estimate, not a count.
+  const double sampled = static_cast<double>(blocks) * static_cast<double>(n_block);
+  m.cost.collisions = census > 0
+                          ? std::llround(static_cast<double>(contacts_total) *
+                                         static_cast<double>(Lm->update->ntimestep) / sampled)
+                          : 0;
   m.cost.particle_moves = N * static_cast<std::int64_t>(Lm->update->ntimestep);
   return out;
 }

@@ -199,5 +199,24 @@ TEST(LammpsDriver, CollisionalPressureMatchesEnskog) {
   EXPECT_NEAR(m, enskog, std::max(4.0 * se, 0.1 * enskog));
 }
 
+TEST(LammpsDriver, SameSeedGivesIdenticalProfiles) {
+  // DESIGN: the same seed and settings give bit-identical output on the same build (serial
+  // LAMMPS, one RNG for the start, one for the walls), and another seed gives another run.
+  cases::Case c = short_couette();
+  c.sampling.warmup_min = 1.0;
+  c.sampling.blocks = 2;
+  c.sampling.block_time = 1.0;
+  c.lammps.N = 200;
+  RunOptions opt;
+  opt.seed = 3;
+  opt.progress = false;
+  const LayerProfiles a = make_lammps()->run(c, opt), b = make_lammps()->run(c, opt);
+  opt.seed = 4;
+  const LayerProfiles d = make_lammps()->run(c, opt);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(a.wall_lo[1].px, b.wall_lo[1].px);
+  EXPECT_NE(a.data, d.data);
+}
+
 }  // namespace
 }  // namespace granval::sim::lammps
