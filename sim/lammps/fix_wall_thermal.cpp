@@ -62,6 +62,9 @@ void FixWallThermal::post_integrate() {
     const Vec3 v_out = w.reflect(v_in, rng_, below ? tally_lo_ : tally_hi_);
     x[i][0] += (v_out.x - v_in.x) * t_over;
     x[i][1] = y_wall + v_out.y * t_over;
+    // LAMMPS owns [lo, hi) with boundary f: an atom left exactly on y_hi (t_over or v_out.y
+    // rounding to 0) would be lost at the next exchange.
+    if (x[i][1] >= y_hi_) x[i][1] = std::nextafter(y_hi_, y_lo_);
     x[i][2] += (v_out.z - v_in.z) * t_over;
     v[i][0] = v_out.x;
     v[i][1] = v_out.y;
