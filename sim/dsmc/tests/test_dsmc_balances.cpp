@@ -52,13 +52,11 @@ double uniformity_chi2(const LayerProfiles& p, Field f, Stat* overall) {
   return chi2 / (p.n_layers - 1);
 }
 
-}  // namespace
-
 // P_xy and P_yy are uniform across the 25 layers: χ²/dof of the layer means about their common
 // mean below 2.0. Statistical: for 24 dof the 0.1% upper quantile of χ²/dof is 2.1; errors
 // estimated from 16 blocks inflate χ²/dof by ≈ 15/13 on average, so 2.0 × 1.15 ≈ 2.3 is the
 // bound actually applied. A 1% tilt of P_xy across h would give χ²/dof ≈ 5 here.
-TEST(DsmcBalances, StressUniformAcrossLayers) {
+void stress_uniform_across_layers() {
   const auto& p = sheared_run().p;
   Stat pxy, pyy;
   EXPECT_LT(uniformity_chi2(p, Field::Pxy, &pxy), 2.3) << "P_xy = " << pxy.mean;
@@ -71,7 +69,7 @@ TEST(DsmcBalances, StressUniformAcrossLayers) {
 // of the block means of the difference (statistical) + 1% of |P_xy| for the momentum, the
 // cell-size effect of the NTC scheme on the measured stress (cells λ/3: Alexander, Garcia &
 // Alder 1998 give a relative viscosity error (16/75π)(Δy/λ)² ≈ 0.8%; discretisation).
-TEST(DsmcBalances, WallTalliesMatchBulk) {
+void wall_tallies_match_bulk() {
   const auto& r = sheared_run();
   const auto& p = r.p;
   Stat pxy;
@@ -100,7 +98,7 @@ TEST(DsmcBalances, WallTalliesMatchBulk) {
 // 4 standard errors of the block means of r (statistical) + the finite-difference error,
 // estimated per layer by Richardson: |r(±2 layers) − r(±1 layer)|/3 (discretisation; the
 // central difference error is ∝ Δy², so the ±2 estimate has 4× the error of ±1).
-TEST(DsmcBalances, EnergyBalanceLayerByLayer) {
+void energy_balance_layer_by_layer() {
   const auto& r = sheared_run();
   const auto& p = r.p;
   const double dy = p.meta.h / p.n_layers;
@@ -131,7 +129,7 @@ TEST(DsmcBalances, EnergyBalanceLayerByLayer) {
 // (statistical) + |Simpson − trapezoid| as the quadrature error (discretisation). The check
 // has teeth: the tolerance is below 20% of ∫ D dy in every window (at N = 10⁴ the hot side
 // holds few particles; the cold half is resolved to ≈ 7%).
-TEST(DsmcBalances, EnergyBalanceOverWindows) {
+void energy_balance_over_windows() {
   const auto& r = sheared_run();
   const auto& p = r.p;
   const double dy = p.meta.h / p.n_layers;
@@ -156,5 +154,28 @@ TEST(DsmcBalances, EnergyBalanceOverWindows) {
     EXPECT_NEAR(s.mean, 0.0, 4 * s.err + disc)
         << "layers " << k << ".." << k + 4 << ": ∫D = " << Dint << ", err " << s.err;
     EXPECT_LT(4 * s.err + disc, 0.2 * Dint) << "layers " << k << ".." << k + 4;
+  }
+}
+
+}  // namespace
+
+// One sheared run (≈ 2 s of CPU) serves the four checks above; each reports under its own
+// trace so a failure names the balance that broke.
+TEST(DsmcBalances, ShearedHeatedRunN10000) {
+  {
+    SCOPED_TRACE("stress uniform across layers");
+    stress_uniform_across_layers();
+  }
+  {
+    SCOPED_TRACE("wall tallies match bulk");
+    wall_tallies_match_bulk();
+  }
+  {
+    SCOPED_TRACE("energy balance layer by layer");
+    energy_balance_layer_by_layer();
+  }
+  {
+    SCOPED_TRACE("energy balance over 4-layer windows");
+    energy_balance_over_windows();
   }
 }
