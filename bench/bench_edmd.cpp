@@ -63,22 +63,22 @@ void BM_Edmd(benchmark::State& st) {
   st.counters["cells"] = static_cast<double>(nc[0]) * nc[1] * nc[2];
 }
 
-// Main table: φ ∈ {0.007, 0.05} × α ∈ {1, 0.9} × {periodic, walls}, default occupancy 2.
+// Main table: φ ∈ {0.007, 0.05} × α ∈ {1, 0.9} × {periodic, walls}, default occupancy 0.5.
 BENCHMARK(BM_Edmd)
     ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e1"})
-    ->ArgsProduct({{7, 50}, {100, 90}, {0, 1}, {20}})
+    ->ArgsProduct({{7, 50}, {100, 90}, {0, 1}, {5}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 // Cell-size study at φ = 0.007 with walls (system E): mean particles per cell.
 BENCHMARK(BM_Edmd)
     ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e1"})
-    ->ArgsProduct({{7}, {90}, {1}, {5, 10, 20, 30, 50, 80}})
+    ->ArgsProduct({{7}, {90}, {1}, {3, 5, 10, 20, 50}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 // Cell-size study at φ = 0.05, periodic.
 BENCHMARK(BM_Edmd)
     ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e1"})
-    ->ArgsProduct({{50}, {100}, {0}, {5, 10, 20, 30, 50}})
+    ->ArgsProduct({{50}, {100}, {0}, {3, 5, 10, 20}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 

@@ -39,7 +39,7 @@ struct EdmdConfig {
   ThermalWall wall_hi{1.0, 0.0, -1, 3, 1.0};  // at y = +Ly/2
   // Cell lists: mean number of particles per cell the grid aims at (cells are never smaller
   // than σ and there are at least 3 per dimension). Chosen by measurement (bench_edmd).
-  double cell_occupancy = 2.0;
+  double cell_occupancy = 0.5;
   bool tc_model = false;  // TC model (Luding & McNamara): α → 1 if either partner collided
   double t_c = 0.0;       // less than t_c ago
 };
@@ -196,7 +196,7 @@ class EdmdSimulator : public Simulator {
   LayerProfiles run(const cases::Case& c, const RunOptions& opt) override;
 
   // Knob not in the case file (performance only, no effect on physics).
-  double cell_occupancy = 2.0;
+  double cell_occupancy = 0.5;
 };
 
 std::unique_ptr<Simulator> make_edmd();
