@@ -84,7 +84,6 @@ int run_theory(const TheoryArgs& o) {
     j["a_LTu"] = aU;
     j["gamma0"] = g0;
     j["dT_LTy_max"] = dTm;
-    j["a_Delta"] = aD;
     j["convention"] = convention_json(o.d);
     fmt::print("{}\n", j.dump());
     return 0;
