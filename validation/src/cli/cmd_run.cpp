@@ -32,13 +32,13 @@ int run_case(const RunArgs& a) {
   if (a.resume && a.checkpoint.empty())
     throw UsageError("granval run: --resume needs --checkpoint FILE");
   if (a.N && *a.N <= 0) throw UsageError(fmt::format("granval run: --N = {}, expected > 0", *a.N));
-  const cases::Case c = cases::load_case(a.case_path);  // CaseError → exit 2 in main
   std::unique_ptr<sim::Simulator> simulator;
   try {
     simulator = sim::make_simulator(a.method);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("granval run: --method: ") + e.what());
   }
+  const cases::Case c = cases::load_case(a.case_path);  // CaseError → exit 2 in main
   sim::RunOptions opt;
   opt.seed = a.seed;
   opt.N = a.N;
