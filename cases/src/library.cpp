@@ -14,9 +14,9 @@ namespace granval::cases {
 const std::vector<std::string>& rule_quantities() {
   // Measured keys (validation::Measured), signs, and the harness's own profile checks.
   static const std::vector<std::string> q = {
-      "class",   "gamma_sign", "Phi_sign",  "a",         "gamma",     "Phi",
-      "K",       "dT",         "p",         "eta",       "lambda",    "theta_x",
-      "theta_y", "phi",        "p_uniform", "T_uniform", "u_uniform", "haff_zeta"};
+      "class",     "gamma_sign",  "Phi_sign",  "a",         "gamma",    "Phi",     "K",
+      "dT",        "p",           "eta",       "lambda",    "theta_x",  "theta_y", "phi",
+      "p_uniform", "Pyy_uniform", "T_uniform", "u_uniform", "haff_zeta"};
   return q;
 }
 const std::vector<std::string>& rule_references() {
@@ -33,7 +33,8 @@ const std::vector<std::string>& method_names() {
   return m;
 }
 bool is_harness_quantity(const std::string& q) {
-  return q == "p_uniform" || q == "T_uniform" || q == "u_uniform" || q == "haff_zeta";
+  return q == "p_uniform" || q == "Pyy_uniform" || q == "T_uniform" || q == "u_uniform" ||
+         q == "haff_zeta";
 }
 
 bool glob_match(const std::string& pat, const std::string& s) {

@@ -240,21 +240,26 @@ HarnessValue harness_quantity(const sim::LayerProfiles& p, const std::string& q,
   }
   const std::vector<int> bulk = harness_bulk_layers(p, opt);
   if (bulk.size() < 3) throw std::invalid_argument("harness rules need at least 3 bulk layers");
-  if (q == "p_uniform") {
-    // slope·h/p̄ of a straight-line fit of p(y) over the bulk; error from the block slopes.
+  if (q == "p_uniform" || q == "Pyy_uniform") {
+    // slope·h/p̄ of a straight-line fit of p(y) (or P_yy(y)) over the bulk; error from the
+    // block slopes. P_yy is exactly uniform (SPEC §2); p = Tr(P)/d only in the bulk hypothesis
+    // (i) of SPEC §5.
+    const bool yy = q == "Pyy_uniform";
     std::vector<double> y, s;
     for (int l : bulk) y.push_back(p.y_center(l));
     const double hwidth = p.y_edges.back() - p.y_edges.front();
     for (int b = 0; b < B; ++b) {
       std::vector<double> pb;
       double mean = 0;
-      for (int l : bulk) pb.push_back(layer_p(p, b, l)), mean += pb.back();
+      for (int l : bulk)
+        pb.push_back(yy ? p.at(sim::Field::Pyy, b, l) : layer_p(p, b, l)), mean += pb.back();
       mean /= pb.size();
       s.push_back(slope(y, pb) * hwidth / mean);
     }
     h.v = block_stat(s);
     h.expected = 0.0;
-    h.note = "relative change of p across h, linear fit over the bulk layers";
+    h.note = yy ? "relative change of P_yy across h, linear fit over the bulk layers"
+                : "relative change of p across h, linear fit over the bulk layers";
     return h;
   }
   if (q == "T_uniform" || q == "u_uniform") {
@@ -1062,7 +1067,7 @@ nlohmann::json make_baseline(const CaseRun& run, const std::string& preset,
   if (run.measured)
     for (const char* q : kQuantities) put(q, measured_quantity(*run.measured, q));
   if (run.profiles)
-    for (const char* q : {"p_uniform", "T_uniform", "u_uniform", "haff_zeta"}) {
+    for (const char* q : {"p_uniform", "Pyy_uniform", "T_uniform", "u_uniform", "haff_zeta"}) {
       bool used = false;
       for (const auto& r : run.c.rules) used = used || r.quantity == q;
       if (!used) continue;
