@@ -263,6 +263,12 @@ void EdmdSystem::run_until(double t) {
   }
   now_ = std::max(now_, t);
   for (std::size_t i = 0; i < p_.size(); ++i) advance(static_cast<int>(i), now_);
+#ifndef NDEBUG
+  // Debug builds: no pair may overlap beyond round-off at any synchronisation instant.
+  if (const double ov = max_overlap(); ov > 1e-9 * cfg_.sigma)
+    throw std::logic_error("edmd: overlap " + std::to_string(ov / cfg_.sigma) +
+                           " sigma at t = " + std::to_string(now_));
+#endif
 }
 
 void EdmdSystem::on_collision(int i) {
