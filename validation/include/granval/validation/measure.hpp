@@ -5,8 +5,8 @@
 //  * bulk layers: all layers except skip_cold at the cold wall and skip_hot at the hot wall
 //    (which wall is hot: meta.T_hi vs meta.T_lo; the upper wall when they are equal);
 //  * least-squares polynomial fits (Legendre basis on centred, scaled abscissae, solved by
-//    column-pivoted QR) of u_x(y), T(u_x) over the bulk layers, and of T(y), n(y) for the wall
-//    values, which are the bulk fits extrapolated to y = ±h/2;
+//    column-pivoted QR) of u_x(y), T(u_x) over the bulk layers; wall values from fits of
+//    T^{3/2}(y), n^{−3/2}(y) and u_x(s) over the bulk, extrapolated to y = ±h/2;
 //  * units of SPEC §6 in Grad's convention (c_η = 1, c_λ/c_η = 1, SPEC §2): T_r = T(−h/2),
 //    n_r = n(−h/2), τ_r = 1/ν(−h/2), lengths in τ_r sqrt(T_r/m) = Λ_d/(n_r σ^{d−1});
 //  * standard errors: delete-one jackknife over time blocks of the whole reduction (fits
@@ -35,7 +35,7 @@ struct MeasureOptions {
   int skip_hot = 4;   // … and at the hot wall
   int degree = 5;     // polynomial degree of the u_x(y) and T(u_x) fits (the seed's)
   // Degree of the wall-extrapolation fits of T^{3/2}(y), n^{−3/2}(y), u_x(s) (nearly linear
-  // functions, see measure.cpp); a low degree keeps the extrapolation's noise amplification small.
+  // functions, see measure.cpp). Lower degrees amplify noise less but bias more (README.md).
   int wall_degree = 5;
   double sign_sigmas = 2.0;  // a sign is significant when |value| > sign_sigmas · err
   // Lag-1 autocorrelation of the block series above which blocks are re-binned (in units of
