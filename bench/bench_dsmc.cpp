@@ -70,6 +70,10 @@ void BM_DsmcElasticCouette(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_DsmcSystemA)->Arg(200000)->Arg(20000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
-BENCHMARK(BM_DsmcElasticCouette)->Arg(200000)->Arg(20000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_DsmcElasticCouette)
+    ->Arg(200000)
+    ->Arg(20000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(5.0);
 
 BENCHMARK_MAIN();
