@@ -97,6 +97,7 @@ Reduced reduce(const Means& M, const Setup& S, int degree, int wdeg) {
   std::vector<double> ufit(nb);
   for (std::size_t i = 0; i < nb; ++i) ufit[i] = fu(S.y[i]);
   const PolyFit fTu = fit_poly(ufit, T, degree);  // T(u_x), abscissa from the smooth u_x fit
+  const PolyFit fTy = fit_poly(S.y, T, degree);  // T(y): ∂_yT for the heat fluxes (also at a = 0)
   // Wall values: fits of T^{3/2}(y) and n^{−3/2}(y), extrapolated. With p and a uniform
   // (SPEC §5 hypotheses) ∂_y(T^{3/2}) = (3/2) K ∂_sT and ∂²_y(T^{3/2}) = −3K²mγ T^{−1/2}, so
   // T^{3/2} is nearly linear in y (exactly for LTu) and extrapolates far better than T itself;
@@ -166,7 +167,8 @@ Reduced reduce(const Means& M, const Setup& S, int degree, int wdeg) {
     sty += Pyy / p[i];
     // q_y = −λ0 λ* ∂_yT, q_x = λ0 φ* ∂_yT (SPEC §4): least-squares constant λ*, φ* over the
     // bulk (robust where ∂_yT crosses zero, e.g. at the maximum of an XTu profile).
-    const double g = lam_pref * std::sqrt(T[i]) * S.Lambda / S.sigma_pow * dTu * dudy;
+    // ∂_yT from the direct T(y) fit: the chain rule through T(u_x) is 0/0 without shear.
+    const double g = lam_pref * std::sqrt(T[i]) * S.Lambda / S.sigma_pow * fTy.d1(yi);
     sgq += g * M[idx(Field::qy)][L];
     sgqx += g * M[idx(Field::qx)][L];
     sgg += g * g;
