@@ -66,8 +66,9 @@ function(granval_register_cases)
       foreach(id ${ids})
         add_test(NAME ${fx}.${id} COMMAND granval validate ${common} --cases ${c} --method ${m}
                  --reuse-only --rules ${id} --no-theory --no-figures --out ${out}/${c}.${m}.${id})
+        # A rule that is skipped (scoped to other presets, or no baseline yet) shows as skipped.
         set_tests_properties(${fx}.${id} PROPERTIES LABELS ${R_LABEL} FIXTURES_REQUIRED ${fx}
-                             TIMEOUT 120)
+                             TIMEOUT 120 SKIP_REGULAR_EXPRESSION "0 pass, 0 fail, 0 known deviations, 1 skipped")
       endforeach()
     endforeach()
   endforeach()

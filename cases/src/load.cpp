@@ -226,7 +226,7 @@ const std::vector<std::string> kEdmdKeys = {"N", "aspect", "tc_model", "t_c"};
 const std::vector<std::string> kLammpsKeys = {"N", "contact_time", "steps_per_contact"};
 const std::vector<std::string> kRuleKeys = {"id",      "quantity", "reference", "kind",
                                             "n_sigma", "tol_abs",  "tol_rel",   "known_deviation",
-                                            "source",  "methods"};
+                                            "source",  "methods",  "value",     "presets"};
 
 void read_rule_common(Reader& r, const toml::table& t, const std::string& p, std::string& id,
                       std::string& quantity, std::string& reference, std::string& kind,
@@ -312,6 +312,12 @@ void read_case_body(Reader& r, const toml::table& root, const std::string& p, Ca
       read_rule_common(r, t, rp, rule.id, rule.quantity, rule.reference, rule.kind, rule.n_sigma,
                        rule.tol_abs, rule.tol_rel, rule.known_deviation, rule.source);
       r.read(t, rp, "methods", rule.methods);
+      r.read(t, rp, "presets", rule.presets);
+      if (t.contains("value")) {
+        double v = 0.0;
+        r.read(t, rp, "value", v);
+        rule.value = v;
+      }
       c.rules.push_back(std::move(rule));
     }
   }

@@ -105,7 +105,8 @@ TEST(CaseLoader, ReadsEveryField) {
                 "blocks = 7\nblock_time = 33.0\nwarmup_min = 11\nwarmup_max = 99");
   txt = replace(txt, "N = 20000", "N = 2e4\ncells_per_mfp = 4\ndt_per_tcoll = 0.1");
   txt +=
-      "n_sigma = 3.5\ntol_abs = 0.1\ntol_rel = 0.2\nknown_deviation = true\nmethods = [\"dsmc\"]\n";
+      "n_sigma = 3.5\ntol_abs = 0.1\ntol_rel = 0.2\nknown_deviation = true\nmethods = [\"dsmc\"]\n"
+      "presets = [\"release\"]\nvalue = 0.5\n";
   const gc::Case c = gc::parse_case(txt, "x/t.toml");
   EXPECT_EQ(c.name, "t");
   EXPECT_EQ(c.source, "x/t.toml");
@@ -125,6 +126,9 @@ TEST(CaseLoader, ReadsEveryField) {
   EXPECT_EQ(c.rules[0].tol_rel, 0.2);
   EXPECT_TRUE(c.rules[0].known_deviation);
   EXPECT_EQ(c.rules[0].methods, std::vector<std::string>{"dsmc"});
+  EXPECT_EQ(c.rules[0].presets, std::vector<std::string>{"release"});
+  ASSERT_TRUE(c.rules[0].value.has_value());
+  EXPECT_EQ(*c.rules[0].value, 0.5);
 }
 
 TEST(CaseLoader, RangeErrorNamesFileLineKeyValueAndRange) {

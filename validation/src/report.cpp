@@ -297,6 +297,17 @@ std::vector<Verdict> judge_run(const CaseRun& run, const std::optional<nlohmann:
   for (const auto& r : run.c.rules) {
     if (!applies(r, run.method)) continue;
     if (!only.empty() && !cases::glob_match(only, r.id)) continue;
+    if (!r.presets.empty() &&
+        std::find(r.presets.begin(), r.presets.end(), preset) == r.presets.end()) {
+      Verdict v = skeleton(r);
+      v.outcome = Outcome::skipped;
+      std::string listed;
+      for (const auto& p : r.presets) listed += (listed.empty() ? "" : ", ") + p;
+      v.message =
+          r.id + ": skipped: judged only in preset(s) " + listed + ", this run is " + preset;
+      out.push_back(v);
+      continue;
+    }
     if (!run.error.empty()) {
       Verdict v = skeleton(r);
       v.outcome = Outcome::fail;

@@ -251,6 +251,23 @@ TEST(Harness, RuleMethodsAndFilterSelectRules) {
   EXPECT_EQ(gv::judge_run(run, std::nullopt, "ci")[0].outcome, gv::Outcome::fail);
 }
 
+TEST(Harness, RulePresetsScopeJudging) {
+  // A rule scoped to other presets (cases::Rule::presets) is skipped with its reason, and is
+  // judged (here: fails) in the preset it names.
+  gv::CaseRun run;
+  run.c.name = "x";
+  run.method = "dsmc";
+  run.profiles = uniform_profiles(1e-3, 0.05);
+  run.c.rules = {rule("p", "p_uniform", "exact", 4, 0.001)};
+  run.c.rules[0].presets = {"release"};
+  auto v = gv::judge_run(run, std::nullopt, "ci");
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].outcome, gv::Outcome::skipped);
+  EXPECT_NE(v[0].message.find("judged only in preset(s) release"), std::string::npos)
+      << v[0].message;
+  EXPECT_EQ(gv::judge_run(run, std::nullopt, "release")[0].outcome, gv::Outcome::fail);
+}
+
 TEST(Sweep, TransitionLocatedAndComparedWithGradALTu) {
   // γ changing sign between two members is located by linear interpolation and compared with
   // Grad's a_LTu(0.9) = 0.3587; members placed so the crossing is exactly at a_LTu (pass) or

@@ -38,7 +38,10 @@ struct Sampling {
 struct DsmcSettings {
   std::int64_t N = 200000;         // simulated particles (seed: 2×10⁵)
   double cells_per_mfp = 3.0;      // collision cells per local mean free path (cell <= λ/3)
-  double dt_per_tcoll = 0.2;       // time step as a fraction of the shortest local collision time
+  // Time step as a fraction of the shortest local mean collision time. 0.05: at 0.2 the
+  // homogeneous cooling rate comes out 2.3% fast (ζ* = 0.08139 ± 0.00014 vs 0.07953 ± 0.00009
+  // at 0.05, 2026-12-13), which shifts γ by ≈ −4e−4 and moves the class boundaries.
+  double dt_per_tcoll = 0.05;
 };
 
 struct EdmdSettings {
@@ -68,6 +71,10 @@ struct Rule {
   std::string source;              // why this tolerance: "2σ of 16 block means", ...
   std::vector<std::string> methods;  // empty = every method
   std::optional<double> value;     // reference value for reference = "exact" (validation::judge)
+  // Presets in which the rule is judged; empty = every preset. For checks that a preset's
+  // resolution cannot decide (e.g. a boundary class at CI size): the rule is reported as
+  // skipped there, with the reason, and judged in the presets listed.
+  std::vector<std::string> presets;
 };
 
 struct Case {
