@@ -63,7 +63,10 @@ inline granval::cases::Case equilibrium(int d) {
   c.physics.h = 10.0;
   c.sampling.layers = 5;
   c.sampling.blocks = 16;
-  c.sampling.block_time = 10.0;
+  // Blocks must outlast the slow modes (energy exchange with the walls, density diffusion over
+  // h) for their means to be independent: at 10 time units the T block means were correlated
+  // and a 4.5σ check failed at N = 4000 once the step changed (T = 0.9875 ± 0.0022, layer 1).
+  c.sampling.block_time = 40.0;
   c.sampling.warmup_min = 20.0;
   c.sampling.warmup_max = 400.0;
   return c;
