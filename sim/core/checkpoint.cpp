@@ -99,6 +99,45 @@ void Checkpoint::get_sampler(const std::string& key, LayerSampler& s) const {
   s.raw_snapshots() = get_int(key + "_snapshots");
 }
 
+void Checkpoint::put_profiles(const LayerProfiles& p) {
+  for (int f = 0; f < kFieldCount; ++f)
+    f64["prof_" + std::string(field_name(static_cast<Field>(f)))] = p.data[f];
+  std::vector<double> wl, wh;
+  for (int b = 0; b < p.n_blocks; ++b) {
+    const WallFlux &lo = p.wall_lo[b], &hi = p.wall_hi[b];
+    wl.insert(wl.end(), {lo.px, lo.py, lo.energy, lo.hits});
+    wh.insert(wh.end(), {hi.px, hi.py, hi.energy, hi.hits});
+  }
+  f64["walls_lo"] = wl, f64["walls_hi"] = wh;
+}
+
+void Checkpoint::get_profiles(LayerProfiles& p) const {
+  for (int f = 0; f < kFieldCount; ++f)
+    p.data[f] = array("prof_" + std::string(field_name(static_cast<Field>(f))));
+  const auto& wl = array("walls_lo");
+  const auto& wh = array("walls_hi");
+  for (int b = 0; b < p.n_blocks; ++b) {
+    p.wall_lo[b] = {wl[4 * b], wl[4 * b + 1], wl[4 * b + 2], wl[4 * b + 3]};
+    p.wall_hi[b] = {wh[4 * b], wh[4 * b + 1], wh[4 * b + 2], wh[4 * b + 3]};
+  }
+}
+
+void Checkpoint::put_test_block(const std::string& key, const TestBlock& b) {
+  f64[key + "_T"] = b.T, f64[key + "_T_err"] = b.T_err;
+  f64[key + "_ux"] = b.ux, f64[key + "_ux_err"] = b.ux_err;
+  f64[key + "_bal"] = {b.momentum, b.momentum_err, b.energy, b.energy_err, b.energy_scale};
+}
+
+TestBlock Checkpoint::get_test_block(const std::string& key) const {
+  TestBlock b;
+  b.T = array(key + "_T"), b.T_err = array(key + "_T_err");
+  b.ux = array(key + "_ux"), b.ux_err = array(key + "_ux_err");
+  const auto& bal = array(key + "_bal");
+  b.momentum = bal[0], b.momentum_err = bal[1], b.energy = bal[2];
+  b.energy_err = bal[3], b.energy_scale = bal[4];
+  return b;
+}
+
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
   for (const auto& [k, v] : c.f64) check_key(k);
   for (const auto& [k, v] : c.i64) check_key(k);

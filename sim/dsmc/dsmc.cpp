@@ -681,22 +681,10 @@ class Engine {
     k.put_sampler("sampler", sampler_);
     k.f64["diss_layer"] = diss_layer_, k.f64["v4_layer"] = v4_layer_;
     k.put_int("snapshots_in_block", snapshots_in_block_);
-    for (int f = 0; f < kFieldCount; ++f)
-      k.f64["prof_" + std::string(field_name(static_cast<Field>(f)))] = out_.data[f];
-    std::vector<double> wl, wh;
-    for (int b = 0; b < out_.n_blocks; ++b) {
-      for (const auto* w : {&out_.wall_lo[b]})
-        wl.insert(wl.end(), {w->px, w->py, w->energy, w->hits});
-      for (const auto* w : {&out_.wall_hi[b]})
-        wh.insert(wh.end(), {w->px, w->py, w->energy, w->hits});
-    }
-    k.f64["walls_lo"] = wl, k.f64["walls_hi"] = wh;
+    k.put_profiles(out_);
     k.f64["diag_dissipation"] = diag_.dissipation, k.f64["diag_V4"] = diag_.V4;
     k.f64["diag_t_start"] = diag_.t_start, k.f64["diag_t_end"] = diag_.t_end;
-    k.f64["prev_T"] = prev_.T, k.f64["prev_T_err"] = prev_.T_err;
-    k.f64["prev_ux"] = prev_.ux, k.f64["prev_ux_err"] = prev_.ux_err;
-    k.f64["prev_bal"] = {prev_.momentum, prev_.momentum_err, prev_.energy, prev_.energy_err,
-                         prev_.energy_scale};
+    k.put_test_block("prev", prev_);
     write_checkpoint(path, k);
   }
 
@@ -727,21 +715,10 @@ class Engine {
     k.get_sampler("sampler", sampler_);
     diss_layer_ = k.array("diss_layer"), v4_layer_ = k.array("v4_layer");
     snapshots_in_block_ = k.get_int("snapshots_in_block");
-    for (int f = 0; f < kFieldCount; ++f)
-      out_.data[f] = k.array("prof_" + std::string(field_name(static_cast<Field>(f))));
-    const auto& wl = k.array("walls_lo");
-    const auto& wh = k.array("walls_hi");
-    for (int b = 0; b < out_.n_blocks; ++b) {
-      out_.wall_lo[b] = {wl[4 * b], wl[4 * b + 1], wl[4 * b + 2], wl[4 * b + 3]};
-      out_.wall_hi[b] = {wh[4 * b], wh[4 * b + 1], wh[4 * b + 2], wh[4 * b + 3]};
-    }
+    k.get_profiles(out_);
     diag_.dissipation = k.array("diag_dissipation"), diag_.V4 = k.array("diag_V4");
     diag_.t_start = k.array("diag_t_start"), diag_.t_end = k.array("diag_t_end");
-    prev_.T = k.array("prev_T"), prev_.T_err = k.array("prev_T_err");
-    prev_.ux = k.array("prev_ux"), prev_.ux_err = k.array("prev_ux_err");
-    const auto& bal = k.array("prev_bal");
-    prev_.momentum = bal[0], prev_.momentum_err = bal[1], prev_.energy = bal[2];
-    prev_.energy_err = bal[3], prev_.energy_scale = bal[4];
+    prev_ = k.get_test_block("prev");
     steady_text_ = k.text("steady_state");
     last_verdict_ = k.text("last_verdict");
   }

@@ -323,19 +323,8 @@ class Runner {
     k.put_rng("rng", rng_.state());
     k.put_tally("tally_lo", sys_->tally_lo()), k.put_tally("tally_hi", sys_->tally_hi());
     k.put_sampler("sampler", *sampler_);
-    for (int f = 0; f < kFieldCount; ++f)
-      k.f64["prof_" + std::string(field_name(static_cast<Field>(f)))] = out_.data[f];
-    std::vector<double> wl, wh;
-    for (int b = 0; b < out_.n_blocks; ++b) {
-      const WallFlux &a = out_.wall_lo[b], &z = out_.wall_hi[b];
-      wl.insert(wl.end(), {a.px, a.py, a.energy, a.hits});
-      wh.insert(wh.end(), {z.px, z.py, z.energy, z.hits});
-    }
-    k.f64["walls_lo"] = wl, k.f64["walls_hi"] = wh;
-    k.f64["prev_T"] = prev_.T, k.f64["prev_T_err"] = prev_.T_err;
-    k.f64["prev_ux"] = prev_.ux, k.f64["prev_ux_err"] = prev_.ux_err;
-    k.f64["prev_bal"] = {prev_.momentum, prev_.momentum_err, prev_.energy, prev_.energy_err,
-                         prev_.energy_scale};
+    k.put_profiles(out_);
+    k.put_test_block("prev", prev_);
     write_checkpoint(path, k);
   }
 
@@ -373,19 +362,8 @@ class Runner {
     blocks_done_ = static_cast<int>(k.get_int("blocks_done"));
     tests_ = static_cast<int>(k.get_int("tests"));
     have_prev_ = k.get_int("have_prev") != 0;
-    for (int f = 0; f < kFieldCount; ++f)
-      out_.data[f] = k.array("prof_" + std::string(field_name(static_cast<Field>(f))));
-    const auto& wl = k.array("walls_lo");
-    const auto& wh = k.array("walls_hi");
-    for (int b = 0; b < out_.n_blocks; ++b) {
-      out_.wall_lo[b] = {wl[4 * b], wl[4 * b + 1], wl[4 * b + 2], wl[4 * b + 3]};
-      out_.wall_hi[b] = {wh[4 * b], wh[4 * b + 1], wh[4 * b + 2], wh[4 * b + 3]};
-    }
-    prev_.T = k.array("prev_T"), prev_.T_err = k.array("prev_T_err");
-    prev_.ux = k.array("prev_ux"), prev_.ux_err = k.array("prev_ux_err");
-    const auto& bal = k.array("prev_bal");
-    prev_.momentum = bal[0], prev_.momentum_err = bal[1], prev_.energy = bal[2];
-    prev_.energy_err = bal[3], prev_.energy_scale = bal[4];
+    k.get_profiles(out_);
+    prev_ = k.get_test_block("prev");
     steady_text_ = k.text("steady_state");
     last_verdict_ = k.text("last_verdict");
   }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "granval/sim/rng.hpp"
+#include "granval/sim/steady_state.hpp"
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/thermal_wall.hpp"
 
@@ -38,6 +39,12 @@ struct Checkpoint {
   WallTally get_tally(const std::string& key) const;
   void put_sampler(const std::string& key, LayerSampler& s);  // raw accumulators
   void get_sampler(const std::string& key, LayerSampler& s) const;
+  // The blocks written so far (fields and wall fluxes; `p` must already be resized).
+  void put_profiles(const LayerProfiles& p);
+  void get_profiles(LayerProfiles& p) const;
+  // The previous steady-state test block (steady_state.hpp).
+  void put_test_block(const std::string& key, const TestBlock& b);
+  TestBlock get_test_block(const std::string& key) const;
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);  // throws runtime_error
