@@ -17,6 +17,14 @@ void LayerProfiles::resize(int blocks, int layers) {
   wall_hi.assign(blocks, {});
 }
 
+void LayerProfiles::keep_blocks(int blocks) {
+  if (blocks >= n_blocks) return;
+  n_blocks = blocks;
+  for (auto& v : data) v.resize(static_cast<std::size_t>(blocks) * n_layers);
+  wall_lo.resize(blocks);
+  wall_hi.resize(blocks);
+}
+
 double LayerProfiles::mean(Field f, int layer) const {
   double s = 0.0;
   for (int b = 0; b < n_blocks; ++b) s += at(f, b, layer);

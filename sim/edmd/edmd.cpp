@@ -170,17 +170,7 @@ class Runner {
     prog_ = nullptr;
 
     LayerProfiles p = out_;
-    if (stopped) {  // the first blocks_done_ blocks only
-      LayerProfiles q;
-      q.resize(blocks_done_, L_);
-      q.y_edges = p.y_edges;
-      for (int f = 0; f < kFieldCount; ++f)
-        q.data[f].assign(p.data[f].begin(),
-                         p.data[f].begin() + static_cast<std::ptrdiff_t>(blocks_done_) * L_);
-      std::copy_n(p.wall_lo.begin(), blocks_done_, q.wall_lo.begin());
-      std::copy_n(p.wall_hi.begin(), blocks_done_, q.wall_hi.begin());
-      p = std::move(q);
-    }
+    if (stopped) p.keep_blocks(blocks_done_);  // the blocks completed so far
     fill_meta(p.meta, stopped);
     return p;
   }

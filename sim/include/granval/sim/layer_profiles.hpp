@@ -72,6 +72,7 @@ struct LayerProfiles {
   std::vector<WallFlux> wall_lo, wall_hi;               // one entry per block
 
   void resize(int blocks, int layers);                 // zero-filled
+  void keep_blocks(int blocks);                        // drop every block from `blocks` on
   double& at(Field f, int block, int layer) {
     return data[static_cast<int>(f)][static_cast<std::size_t>(block) * n_layers + layer];
   }
