@@ -19,27 +19,12 @@ namespace gv = granval::validation;
 namespace fs = std::filesystem;
 using granval::theory::FlowClass;
 
+#include "cli_util.hpp"
+
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-// Runs build/bin/granval; out is its stdout, or its stderr when stderr_only is set.
-CliRun run_cli(const std::string& args, bool stderr_only = false) {
-  const std::string cmd = std::string(GRANVAL_BINARY_DIR "/bin/granval ") + args +
-                          (stderr_only ? " 2>&1 >/dev/null" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using cli_test::CliRun;
+using cli_test::run_granval;
 
 std::string tmp_path(const std::string& name) {
   return (fs::temp_directory_path() / ("granval_measure_test_" + name)).string();
@@ -71,7 +56,7 @@ TEST(CliMeasure, ReReducesStoredProfiles) {
   const auto P = gv::make_synthetic(gv::synthetic_example(FlowClass::CTy, 3));
   const std::string f = tmp_path("cty.h5");
   granval::sim::write_profiles(f, P);
-  const auto r = run_cli("measure " + f + " --json");
+  const auto r = run_granval("measure " + f + " --json");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   const auto m = gv::measure(granval::sim::read_profiles(f));
@@ -80,7 +65,7 @@ TEST(CliMeasure, ReReducesStoredProfiles) {
   gv::MeasureOptions opt;
   opt.skip_cold = 3;
   opt.degree = 4;
-  const auto r2 = run_cli("measure " + f + " --json --skip-cold 3 --degree 4");
+  const auto r2 = run_granval("measure " + f + " --json --skip-cold 3 --degree 4");
   ASSERT_EQ(r2.status, 0);
   EXPECT_EQ(nlohmann::json::parse(r2.out), gv::run_json(gv::measure(P, opt)));
   fs::remove(f);
@@ -89,36 +74,36 @@ TEST(CliMeasure, ReReducesStoredProfiles) {
 TEST(CliMeasure, BadInputExitsWithStatus2) {
   // Missing file, options that leave too few bulk layers and an unknown option: one line on
   // stderr naming the problem, exit status 2.
-  const auto r = run_cli("measure /nonexistent/x.h5", true);
+  const auto r = run_granval("measure /nonexistent/x.h5", true);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("/nonexistent/x.h5: no such file"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
   const std::string f = tmp_path("ltu.h5");
   granval::sim::write_profiles(f, gv::make_synthetic(gv::synthetic_example(FlowClass::LTu, 3)));
-  const auto r2 = run_cli("measure " + f + " --skip-cold 12 --skip-hot 10", true);
+  const auto r2 = run_granval("measure " + f + " --skip-cold 12 --skip-hot 10", true);
   EXPECT_EQ(r2.status, 2);
   EXPECT_NE(r2.out.find("too few"), std::string::npos) << r2.out;
-  EXPECT_EQ(run_cli("measure " + f + " --degre 4", true).status, 2);
+  EXPECT_EQ(run_granval("measure " + f + " --degre 4", true).status, 2);
   fs::remove(f);
 }
 
 TEST(CliRun, BadInputExitsWithStatus2) {
   // Missing case file, unknown method, --resume without --checkpoint: exit 2, one line.
-  const auto r = run_cli("run /nonexistent/case.toml", true);
+  const auto r = run_granval("run /nonexistent/case.toml", true);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("no such file"), std::string::npos) << r.out;
   const std::string c = small_case();
-  const auto r2 = run_cli("run " + c + " --method nosuch", true);
+  const auto r2 = run_granval("run " + c + " --method nosuch", true);
   EXPECT_EQ(r2.status, 2);
   EXPECT_NE(r2.out.find("nosuch"), std::string::npos) << r2.out;
-  EXPECT_EQ(run_cli("run " + c + " --resume", true).status, 2);
+  EXPECT_EQ(run_granval("run " + c + " --resume", true).status, 2);
 }
 
 TEST(CliRun, SmallDsmcRunPrintsOneJsonObject) {
   // `granval run` of a system-A case with N = 1000 (about 1 s of DSMC): stdout is one JSON
   // object with exactly the run-JSON keys, for this case and method.
   const std::string c = small_case();
-  const auto r = run_cli("run " + c + " --method dsmc --N 1000 --seed 3 --quiet --json");
+  const auto r = run_granval("run " + c + " --method dsmc --N 1000 --seed 3 --quiet --json");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
   const auto j = nlohmann::json::parse(r.out);
