@@ -137,7 +137,11 @@ void EdmdSystem::init_grid(std::size_t N) {
     nc_[a] = std::max(na, 1);
     w_[a] = L_[a] / nc_[a];
   }
+  stride_[0] = nc_[1] * nc_[2];
+  stride_[1] = nc_[2];
+  stride_[2] = 1;
   head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
+  init_neighbours();
   p_.resize(N);
   cold_.resize(N);
 }
@@ -161,13 +165,12 @@ void EdmdSystem::sort_particles() {
   for (int i = N - 1; i >= 0; --i) cell_insert(i);  // lists in increasing index order
   ev_.assign(N, Event{});
   cand_.assign(N, Event{});
-  heap_.resize(N);
-  pos_.resize(N);
   for (int i = 0; i < N; ++i) {
-    heap_[i] = {kInf, i};
-    pos_[i] = i;
+    scan_full(i);
+    face_times(i);
+    next_event(i);
   }
-  for (int i = 0; i < N; ++i) predict_full(i);
+  q_reset();
   ++cnt_.sorts;
   // Every ~5 collisions per particle: by then a particle has moved ~5 free paths, several
   // cells, and its neighbours are scattered in memory again.
@@ -245,8 +248,7 @@ void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, d
 // ---- the event loop -----------------------------------------------------------------------
 
 void EdmdSystem::run_until(double t) {
-  while (!heap_.empty() && heap_[0].t < t) {
-    const int i = heap_[0].id;
+  for (int i = q_top(); i >= 0 && ev_[i].t < t; i = q_top()) {
     switch (ev_[i].kind) {
       case EdmdEventKind::collision:
         on_collision(i);
@@ -330,6 +332,9 @@ void EdmdSystem::on_cell_crossing(int i) {
   cold_[i].c[axis] = c;
   // Put the particle exactly on the face it crossed (removes round-off drift from the cells).
   (&q.r.x)[axis] = lo_[axis] + (dir > 0 ? c : c + 1) * w_[axis];
+  // The flight goes on: only the face time along `axis` changes (one cell width later).
+  const double face = lo_[axis] + (dir > 0 ? c + 1 : c) * w_[axis];
+  cold_[i].t_face[axis] = std::max(now_, now_ + (face - (&q.r.x)[axis]) / (&q.v.x)[axis]);
   cell_insert(i);
   ++cnt_.crossings;
   predict_after_crossing(i, axis, dir);
@@ -371,10 +376,10 @@ Vec3 EdmdSystem::min_image(Vec3 dr) const {
   return dr;
 }
 
-double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j) const {
+double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j, const Vec3& s) const {
   const Particle& b = p_[j];
   const Vec3 dv = b.v - vi;
-  const Vec3 dr = min_image((b.r + b.v * (now_ - b.t)) - ri);
+  const Vec3 dr = ((b.r + b.v * (now_ - b.t)) - ri) + s;
   const double bb = dot(dr, dv);
   if (bb >= 0.0) return kInf;  // receding
   const double s2 = cfg_.sigma * cfg_.sigma;
@@ -386,97 +391,147 @@ double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j) const {
   return now_ + dr2 / (-bb + std::sqrt(disc));  // smaller root, cancellation-free form
 }
 
-void EdmdSystem::scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, Event& best) const {
+void EdmdSystem::init_neighbours() {
+  // The image shift makes r_j + shift − r_i the separation across the periodic boundary: a
+  // contact needs adjacent cells (cells ≥ σ), and with ≥ 3 cells per periodic axis the
+  // 3^d neighbour cells are distinct, so the cell offset fixes the image. A missing neighbour
+  // (beyond a wall; z ± 1 in d = 2) gets kNoCell, which makes the summed index negative.
+  for (int a = 0; a < 3; ++a) {
+    const bool periodic = a != 1 || !cfg_.walls;
+    nbr_[a].assign(static_cast<std::size_t>(nc_[a]), AxisNeighbours{});
+    for (int c = 0; c < nc_[a]; ++c) {
+      AxisNeighbours& n = nbr_[a][c];
+      for (int d = -1; d <= 1; ++d) {
+        int cc = c + d;
+        double s = 0.0;
+        bool missing = a >= cfg_.d && d != 0;
+        if (cc < 0) {
+          cc += nc_[a];
+          s = -L_[a];
+          missing = missing || !periodic;
+        } else if (cc >= nc_[a]) {
+          cc -= nc_[a];
+          s = L_[a];
+          missing = missing || !periodic;
+        }
+        n.idx[d + 1] = missing ? kNoCell : cc * stride_[a];
+        n.shift[d + 1] = s;
+      }
+    }
+  }
+}
+
+void EdmdSystem::scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, const Vec3& s,
+                           Event& best) const {
+  if (cell < 0) return;  // no such neighbour
   for (int j = head_[cell]; j >= 0; j = p_[j].next) {
     if (j == i) continue;
-    const double t = pair_time(ri, vi, j);
+    const double t = pair_time(ri, vi, j, s);
     if (t < best.t) best = {t, j, p_[j].count, EdmdEventKind::collision};
   }
 }
 
-void EdmdSystem::predict_full(int i) {
+void EdmdSystem::scan_full(int i) {
   Event best;
   const int* c = cold_[i].c;
   const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
   const Vec3 vi = p_[i].v;
-  const int zr = cfg_.d == 3 ? 1 : 0;
-  for (int dx = -1; dx <= 1; ++dx) {
-    int cx = c[0] + dx;
-    cx = cx < 0 ? cx + nc_[0] : cx >= nc_[0] ? cx - nc_[0] : cx;
-    for (int dy = -1; dy <= 1; ++dy) {
-      int cy = c[1] + dy;
-      if (cy < 0 || cy >= nc_[1]) {
-        if (cfg_.walls || nc_[1] < 3) continue;
-        cy = cy < 0 ? cy + nc_[1] : cy - nc_[1];
-      }
-      for (int dz = -zr; dz <= zr; ++dz) {
-        int cz = c[2] + dz;
-        cz = cz < 0 ? cz + nc_[2] : cz >= nc_[2] ? cz - nc_[2] : cz;
-        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, ri, vi, best);
+  const AxisNeighbours& nx = nbr_[0][c[0]];
+  const AxisNeighbours& ny = nbr_[1][c[1]];
+  const AxisNeighbours& nz = nbr_[2][c[2]];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int e = 0; e < 3; ++e)
+        scan_cell(i, nx.idx[a] + ny.idx[b] + nz.idx[e], ri, vi,
+                  Vec3{nx.shift[a], ny.shift[b], nz.shift[e]}, best);
+  cand_[i] = best;
+}
+
+template <int axis>
+void EdmdSystem::scan_layer(int i, int base, double shift) {
+  // The 3×3 layer of cells at cell-index offset `base` along `axis`, across the other axes.
+  constexpr int u = axis == 0 ? 1 : 0, w = axis == 2 ? 1 : 2;
+  const int* c = cold_[i].c;
+  const AxisNeighbours& nu = nbr_[u][c[u]];
+  const AxisNeighbours& nw = nbr_[w][c[w]];
+  const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
+  const Vec3 vi = p_[i].v;
+  Event& best = cand_[i];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      const int cell = base + nu.idx[a] + nw.idx[b];
+      if (cell < 0) continue;
+      Vec3 s;
+      (&s.x)[axis] = shift;
+      (&s.x)[u] = nu.shift[a];
+      (&s.x)[w] = nw.shift[b];
+      for (int j = head_[cell]; j >= 0; j = p_[j].next) {
+        const double t = pair_time(ri, vi, j, s);
+        if (t < best.t) best = {t, j, p_[j].count, EdmdEventKind::collision};
       }
     }
-  }
-  cand_[i] = best;
-  schedule(i);
 }
 
 void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
-  Event& best = cand_[i];
+  const Event& best = cand_[i];
   if (best.partner >= 0 && p_[best.partner].count != best.partner_count) {
     predict_full(i);  // the cached candidate is stale: the runner-up may be anywhere
     return;
   }
-  // Only the layer of cells that just came into the neighbourhood can hold new partners.
-  const int* c = cold_[i].c;
-  const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
-  const Vec3 vi = p_[i].v;
-  int lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) {
-    const bool active = a < cfg_.d;
-    lo[a] = active ? -1 : 0;
-    hi[a] = active ? 1 : 0;
-  }
-  lo[axis] = hi[axis] = dir;
-  for (int dx = lo[0]; dx <= hi[0]; ++dx) {
-    int cx = c[0] + dx;
-    cx = cx < 0 ? cx + nc_[0] : cx >= nc_[0] ? cx - nc_[0] : cx;
-    for (int dy = lo[1]; dy <= hi[1]; ++dy) {
-      int cy = c[1] + dy;
-      if (cy < 0 || cy >= nc_[1]) {
-        if (cfg_.walls) continue;
-        cy = cy < 0 ? cy + nc_[1] : cy - nc_[1];
-      }
-      for (int dz = lo[2]; dz <= hi[2]; ++dz) {
-        int cz = c[2] + dz;
-        cz = cz < 0 ? cz + nc_[2] : cz >= nc_[2] ? cz - nc_[2] : cz;
-        scan_cell(i, (cx * nc_[1] + cy) * nc_[2] + cz, ri, vi, best);
-      }
-    }
+  // Only the layer of cells that just came into the neighbourhood can hold new partners (it
+  // cannot hold i itself); beyond a wall there is none.
+  const AxisNeighbours& na = nbr_[axis][cold_[i].c[axis]];
+  const int base = na.idx[dir + 1];
+  if (base >= 0) {
+    const double shift = na.shift[dir + 1];
+    if (axis == 0)
+      scan_layer<0>(i, base, shift);
+    else if (axis == 1)
+      scan_layer<1>(i, base, shift);
+    else
+      scan_layer<2>(i, base, shift);
   }
   schedule(i);
 }
 
-void EdmdSystem::schedule(int i) {
+void EdmdSystem::face_times(int i) {
   const Particle& q = p_[i];
-  Event e = cand_[i];
   const double* r = &q.r.x;
   const double* v = &q.v.x;
-  for (int a = 0; a < cfg_.d; ++a) {
-    if (v[a] == 0.0) continue;
+  Cold& cd = cold_[i];
+  for (int a = 0; a < 3; ++a) {
+    if (a >= cfg_.d || v[a] == 0.0) {
+      cd.t_face[a] = kInf;
+      continue;
+    }
     const int dir = v[a] > 0.0 ? 1 : 0;
-    const double face = lo_[a] + (cold_[i].c[a] + dir) * w_[a];
-    const double t = std::max(now_, q.t + (face - r[a]) / v[a]);
+    const double face = lo_[a] + (cd.c[a] + dir) * w_[a];
+    cd.t_face[a] = std::max(now_, q.t + (face - r[a]) / v[a]);
+  }
+}
+
+void EdmdSystem::next_event(int i) {
+  const Cold& cd = cold_[i];
+  Event e = cand_[i];
+  for (int a = 0; a < 3; ++a) {
+    const double t = cd.t_face[a];
     if (t < e.t) {
-      const bool wall = a == 1 && cfg_.walls && cold_[i].c[1] == (dir ? nc_[1] - 1 : 0);
+      const int dir = (&p_[i].v.x)[a] > 0.0 ? 1 : 0;
+      const bool wall = a == 1 && cfg_.walls && cd.c[1] == (dir ? nc_[1] - 1 : 0);
       e = wall ? Event{t, dir, 0, EdmdEventKind::wall}
                : Event{t, 2 * a + dir, 0, EdmdEventKind::cell_crossing};
     }
   }
   ev_[i] = e;
-  heap_update(i);
 }
 
-// ---- cells and heap -----------------------------------------------------------------------
+void EdmdSystem::schedule(int i) {
+  next_event(i);
+  q_remove(i);
+  q_insert(i);
+}
+
+// ---- cells --------------------------------------------------------------------------------
 
 void EdmdSystem::cell_insert(int i) {
   const int c = cell_of(i);
@@ -496,43 +551,158 @@ void EdmdSystem::cell_remove(int i) {
   p_[i].next = cold_[i].prev = -1;
 }
 
-void EdmdSystem::heap_update(int i) {
-  const int k = pos_[i];
-  heap_[k].t = ev_[i].t;
-  heap_up(k);
-  heap_down(pos_[i]);
+// ---- event calendar -----------------------------------------------------------------------
+
+void EdmdSystem::q_reset() {
+  // Bucket width: the window (nb_ buckets, about one per particle) is kWindow times the time
+  // by which half of the pending events fall due. Chosen by measurement (bench/RESULTS.md).
+  const int N = static_cast<int>(p_.size());
+  scratch_.clear();
+  for (int i = 0; i < N; ++i)
+    if (ev_[i].t < kInf) scratch_.push_back(ev_[i].t);
+  nb_ = std::max(1, static_cast<int>(kBucketsPerEvent * static_cast<double>(N)));
+  inv_bw_ = 1.0;
+  if (!scratch_.empty()) {
+    const double t_min = *std::min_element(scratch_.begin(), scratch_.end());
+    const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(scratch_.size() / 2);
+    std::nth_element(scratch_.begin(), mid, scratch_.end());
+    double span = kWindow * (*mid - t_min);
+    if (!(span > 0.0)) span = *std::max_element(scratch_.begin(), scratch_.end()) - t_min;
+    if (span > 0.0) inv_bw_ = nb_ / span;
+  }
+  bucket_.assign(static_cast<std::size_t>(nb_), -1);
+  ql_.assign(static_cast<std::size_t>(N), QLink{});
+  cur_.clear();
+  ov_head_ = -1;
+  for (int i = 0; i < N; ++i) q_insert_overflow(i);
+  q_new_window();
+}
+
+void EdmdSystem::q_insert_overflow(int i) {
+  QLink& l = ql_[i];
+  l.where = kOverflow;
+  l.prev = -1;
+  l.next = ov_head_;
+  if (l.next >= 0) ql_[l.next].prev = i;
+  ov_head_ = i;
+}
+
+void EdmdSystem::q_new_window() {
+  // All pending events are in the overflow list: start the window at the earliest one and
+  // distribute them (those beyond the new window go back to the overflow list).
+  double t_min = kInf;
+  for (int j = ov_head_; j >= 0; j = ql_[j].next) t_min = std::min(t_min, ev_[j].t);
+  if (!(t_min < kInf)) {
+    cur_bucket_ = nb_;  // nothing finite pending: the calendar is empty
+    return;
+  }
+  t0_ = t_min;
+  cur_bucket_ = 0;
+  int j = ov_head_;
+  ov_head_ = -1;
+  while (j >= 0) {
+    const int next = ql_[j].next;
+    q_insert(j);
+    j = next;
+  }
+}
+
+void EdmdSystem::q_insert(int i) {
+  // Bucket index floor((t − t0)/bw) is non-decreasing in t, so every event in a later bucket
+  // is later than every event in the heap, and events of equal time share a bucket.
+  QLink& l = ql_[i];
+  const double x = (ev_[i].t - t0_) * inv_bw_;
+  if (x < static_cast<double>(nb_)) {
+    const int b = static_cast<int>(x);
+    if (b <= cur_bucket_) {
+      l.where = kInHeap;
+      cur_.push_back({ev_[i].t, i});
+      heap_up(static_cast<int>(cur_.size()) - 1);
+      return;
+    }
+    l.where = b;
+    l.prev = -1;
+    l.next = bucket_[b];
+    if (l.next >= 0) ql_[l.next].prev = i;
+    bucket_[b] = i;
+  } else {
+    q_insert_overflow(i);
+  }
+}
+
+void EdmdSystem::q_remove(int i) {
+  QLink& l = ql_[i];
+  if (l.where == kUnqueued) return;
+  if (l.where == kInHeap) {
+    const int k = l.prev;
+    const HeapNode last = cur_.back();
+    cur_.pop_back();
+    if (k < static_cast<int>(cur_.size())) {
+      cur_[k] = last;
+      ql_[last.id].prev = k;
+      heap_up(k);
+      heap_down(ql_[last.id].prev);
+    }
+  } else {
+    if (l.prev >= 0)
+      ql_[l.prev].next = l.next;
+    else if (l.where == kOverflow)
+      ov_head_ = l.next;
+    else
+      bucket_[l.where] = l.next;
+    if (l.next >= 0) ql_[l.next].prev = l.prev;
+  }
+  l.where = kUnqueued;
+}
+
+int EdmdSystem::q_top() {
+  while (cur_.empty()) {
+    if (cur_bucket_ + 1 >= nb_) {  // window exhausted: every pending event is in the overflow
+      q_new_window();
+      if (cur_bucket_ >= nb_) return -1;  // no finite event pending
+      continue;
+    }
+    // Move the next bucket into the heap.
+    int j = bucket_[++cur_bucket_];
+    bucket_[cur_bucket_] = -1;
+    while (j >= 0) {
+      const int next = ql_[j].next;
+      ql_[j].where = kInHeap;
+      cur_.push_back({ev_[j].t, j});
+      heap_up(static_cast<int>(cur_.size()) - 1);
+      j = next;
+    }
+  }
+  return cur_[0].id;
 }
 
 void EdmdSystem::heap_up(int k) {
-  const HeapNode x = heap_[k];
+  const HeapNode x = cur_[k];
   while (k > 0) {
-    const int parent = (k - 1) >> 2;
-    if (!(x.t < heap_[parent].t)) break;
-    heap_[k] = heap_[parent];
-    pos_[heap_[k].id] = k;
+    const int parent = (k - 1) >> 1;
+    if (!(x.t < cur_[parent].t)) break;
+    cur_[k] = cur_[parent];
+    ql_[cur_[k].id].prev = k;
     k = parent;
   }
-  heap_[k] = x;
-  pos_[x.id] = k;
+  cur_[k] = x;
+  ql_[x.id].prev = k;
 }
 
 void EdmdSystem::heap_down(int k) {
-  const int n = static_cast<int>(heap_.size());
-  const HeapNode x = heap_[k];
+  const int n = static_cast<int>(cur_.size());
+  const HeapNode x = cur_[k];
   for (;;) {
-    const int first = 4 * k + 1;
-    if (first >= n) break;
-    const int last = std::min(first + 4, n);
-    int child = first;
-    for (int c = first + 1; c < last; ++c)
-      if (heap_[c].t < heap_[child].t) child = c;
-    if (!(heap_[child].t < x.t)) break;
-    heap_[k] = heap_[child];
-    pos_[heap_[k].id] = k;
+    int child = 2 * k + 1;
+    if (child >= n) break;
+    if (child + 1 < n && cur_[child + 1].t < cur_[child].t) ++child;
+    if (!(cur_[child].t < x.t)) break;
+    cur_[k] = cur_[child];
+    ql_[cur_[k].id].prev = k;
     k = child;
   }
-  heap_[k] = x;
-  pos_[x.id] = k;
+  cur_[k] = x;
+  ql_[x.id].prev = k;
 }
 
 // ---- diagnostics --------------------------------------------------------------------------
@@ -576,9 +746,9 @@ double EdmdSystem::max_overlap() const {
 }
 
 std::size_t EdmdSystem::bytes() const {
-  return p_.size() * (sizeof(Particle) + sizeof(Cold) + 2 * sizeof(Event) + sizeof(HeapNode) +
-                      sizeof(int)) +
-         head_.size() * sizeof(int);
+  return p_.size() * (sizeof(Particle) + sizeof(Cold) + 2 * sizeof(Event) + sizeof(QLink) +
+                      sizeof(double)) +
+         (head_.size() + bucket_.size()) * sizeof(int) + cur_.capacity() * sizeof(HeapNode);
 }
 
 }  // namespace granval::sim

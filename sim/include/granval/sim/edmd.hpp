@@ -3,7 +3,7 @@
 // cooling). See sim/edmd/README.md for units, the wall choice, the estimators and the knobs.
 //
 // The engine (EdmdSystem) follows the classic scheme: cell lists, one predicted event per
-// particle kept in an indexed binary heap (decrease/increase-key in O(log N)), local particle
+// particle kept in a bucket calendar (Paul 2007; O(1) per event), local particle
 // clocks (a particle is moved only when it takes part in an event or at a sampling time), and
 // stale collisions recognised by the partner's collision counter. The loop reads as the
 // algorithm: pop the earliest event, hand it to the handler of its kind.
@@ -121,8 +121,9 @@ class EdmdSystem {
   };
   // Cold data, touched only by the particle's own events.
   struct Cold {
-    int c[3] = {0, 0, 0};                                      // cell coordinates
-    int prev = -1;                                             // previous particle in the same cell
+    double t_face[3] = {0.0, 0.0, 0.0};  // when the current flight reaches the next cell face
+    int c[3] = {0, 0, 0};                // cell coordinates
+    int prev = -1;                       // previous particle in the same cell
     double t_last = -std::numeric_limits<double>::infinity();  // last collision (TC model)
   };
   struct Event {
@@ -141,12 +142,33 @@ class EdmdSystem {
   // predicts every event anew, at now_. Done every few collisions per particle.
   void sort_particles();
   void init_grid(std::size_t N);  // checks cfg_, sizes the cell grid and the arrays
-  void predict_full(int i);       // scan all neighbour cells, then schedule i
+  void predict_full(int i) {      // new flight (or stale candidate): scan all neighbour cells
+    scan_full(i);
+    face_times(i);
+    schedule(i);
+  }
+  void scan_full(int i);   // cand_[i] = best collision with all 3^d neighbour cells
+  void face_times(int i);  // cold_[i].t_face of the current flight
   void predict_after_crossing(int i, int axis, int dir);
-  void scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, Event& best) const;
-  void schedule(int i);  // ev_[i] = min(cached collision, crossing/wall)
-  // Earliest contact time ≥ now_ of i (at ri with vi at now_) and j, or +inf.
-  double pair_time(const Vec3& ri, const Vec3& vi, int j) const;
+  template <int axis>
+  void scan_layer(int i, int base, double shift);  // cand_[i] vs the new layer of cells
+  // Neighbours of cell coordinate c along one axis, offsets −1, 0, +1 in slots 0..2: the
+  // cell-index contribution (coordinate × stride, kNoCell if there is no such cell) and the
+  // periodic image shift. Tabulated per axis and coordinate (init_grid).
+  static constexpr int kNoCell = -(1 << 29);
+  struct AxisNeighbours {
+    int idx[3];
+    double shift[3];
+  };
+  void init_neighbours();
+  // Best collision of i (at ri with vi at now_) with the particles of one cell, seen through
+  // the periodic image shift s.
+  void scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, const Vec3& s, Event& best) const;
+  void schedule(int i);    // ev_[i] = min(cached collision, crossing/wall), then queue it
+  void next_event(int i);  // ev_[i] = min(cached collision, crossing/wall)
+  // Earliest contact time ≥ now_ of i (at ri with vi at now_) and j, or +inf; dr uses the
+  // image of j shifted by s.
+  double pair_time(const Vec3& ri, const Vec3& vi, int j, const Vec3& s) const;
   Vec3 min_image(Vec3 dr) const;
   void advance(int i, double t) {
     Particle& q = p_[i];
@@ -158,9 +180,26 @@ class EdmdSystem {
   void cell_insert(int i);
   void cell_remove(int i);
 
-  // Indexed 4-ary min-heap of particles keyed by ev_[i].t (shallower than a binary heap:
-  // measured faster, bench_edmd).
-  void heap_update(int i);
+  // Event calendar (bucket queue after Paul 2007, J. Comput. Phys. 221, 615): the window
+  // [t0_, t0_ + nb_·bw) is cut into nb_ buckets of width bw; a bucket is an unsorted doubly
+  // linked list of particles; only the current bucket's events are ordered, in a small binary
+  // heap (cur_). Events beyond the window wait unsorted in the overflow list; when the window
+  // is exhausted it is rebuilt around the pending events (q_reset). O(1) per event.
+  static constexpr int kInHeap = -1, kOverflow = -2, kUnqueued = -3;
+  // Window = kWindow × (time by which half the pending events fall due), kBucketsPerEvent·N
+  // buckets: fewest instructions of kWindow 1–8 × 0.5–2 buckets per particle (callgrind,
+  // φ = 0.007, bench/RESULTS.md).
+  static constexpr double kWindow = 4.0, kBucketsPerEvent = 1.0;
+  struct QLink {
+    int next = -1, prev = -1;  // bucket/overflow list links; in the heap: prev = heap position
+    int where = kUnqueued;     // bucket index, or kInHeap / kOverflow / kUnqueued
+  };
+  void q_reset();       // rebuilds the calendar from ev_ of all particles (sizes the buckets)
+  void q_new_window();  // starts a window at the earliest pending event (all in the overflow)
+  void q_insert(int i);
+  void q_insert_overflow(int i);
+  void q_remove(int i);
+  int q_top();  // particle with the earliest event, or -1 when none is finite
   void heap_up(int pos);
   void heap_down(int pos);
 
@@ -170,6 +209,8 @@ class EdmdSystem {
   double now_ = 0.0;
   double L_[3];
   int nc_[3];
+  int stride_[3];  // cell-index strides of the three axes
+  std::vector<AxisNeighbours> nbr_[3];
   double w_[3];   // cell widths
   double lo_[3];  // box lower corner
   std::vector<Particle> p_;
@@ -181,8 +222,13 @@ class EdmdSystem {
     double t;
     int id;
   };
-  std::vector<HeapNode> heap_;
-  std::vector<int> pos_;  // heap position of each particle
+  std::vector<QLink> ql_;        // calendar links of each particle
+  std::vector<int> bucket_;      // first particle of each bucket
+  std::vector<HeapNode> cur_;    // heap of the current bucket
+  std::vector<double> scratch_;  // q_reset's work array
+  int ov_head_ = -1;             // first particle of the overflow list
+  int cur_bucket_ = 0, nb_ = 0;
+  double t0_ = 0.0, inv_bw_ = 1.0;
   EdmdCounters cnt_;
   std::int64_t next_sort_ = 0;  // collision count that triggers the next sort_particles()
   WallTally tally_lo_, tally_hi_;
