@@ -47,11 +47,16 @@ void FixWallThermal::post_integrate() {
   double** v = atom->v;
   const double* rmass = atom->rmass;
   const int* mask = atom->mask;
+  const tagint* tag = atom->tag;
   const double dt = update->dt;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(mask[i] & groupbit)) continue;
-    const bool below = x[i][1]<y_lo_, above = x[i][1]> y_hi_;
-    if (!below && !above) continue;
+  crossed_.clear();
+  for (int i = 0; i < atom->nlocal; ++i)
+    if ((mask[i] & groupbit) && (x[i][1] < y_lo_ || x[i][1] > y_hi_)) crossed_.push_back(i);
+  // ID order: the random numbers must not depend on the memory order of the atoms.
+  if (crossed_.size() > 1)
+    std::sort(crossed_.begin(), crossed_.end(), [tag](int a, int b) { return tag[a] < tag[b]; });
+  for (const int i : crossed_) {
+    const bool below = x[i][1] < y_lo_;
     ThermalWall w = below ? lo_ : hi_;
     w.m = rmass[i];
     const double y_wall = below ? y_lo_ : y_hi_;

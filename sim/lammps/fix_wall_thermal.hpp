@@ -9,7 +9,10 @@
 // the wall kernel (v_x = U + sqrt(T/m) G, v_z = sqrt(T/m) G, Rayleigh |v_y|) and travels the
 // time it spent beyond the wall with the new velocity — "the rest of the step continues with
 // the new velocity" (SPEC §1). Each wall keeps its own exact tally of hits, momentum and energy
-// given to the gas. Only for one MPI rank (the driver runs serial LAMMPS).
+// given to the gas. Atoms that cross in the same step are re-emitted in the order of their
+// atom IDs, so the wall's random numbers go to the same atoms whatever LAMMPS's memory order
+// (which atom sorting and a checkpoint restart change). Only for one MPI rank (the driver runs
+// serial LAMMPS).
 //
 // This file includes LAMMPS headers: compile it only inside sim/lammps/ (DESIGN pitfall).
 #pragma once
@@ -33,6 +36,7 @@ class FixWallThermal : public LAMMPS_NS::Fix {
   double y_hi() const { return y_hi_; }
   WallTally& tally_lo() { return tally_lo_; }
   WallTally& tally_hi() { return tally_hi_; }
+  Rng& rng() { return rng_; }  // the wall's random stream (checkpoints)
   // Test hook: when on, every emitted velocity is appended to emitted_lo / emitted_hi.
   bool record = false;
   std::vector<Vec3> emitted_lo, emitted_hi;
@@ -42,6 +46,7 @@ class FixWallThermal : public LAMMPS_NS::Fix {
   ThermalWall lo_, hi_;
   WallTally tally_lo_, tally_hi_;
   Rng rng_;
+  std::vector<int> crossed_;  // scratch: local indices of the atoms beyond a wall this step
 };
 
 // fix ID group granval/hook: calls `callback` at the end of every step (the driver's sampler).
