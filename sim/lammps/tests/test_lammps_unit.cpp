@@ -1,10 +1,15 @@
 // Unit tests of the LAMMPS method's pieces: the spring-dashpot contact that sets α, the wall
-// fix's emission law and tallies, and the driver's momentum bookkeeping on a short run.
+// fix's emission law and tallies, the driver's momentum bookkeeping on a short run, and the
+// shared run machinery it uses (steady-state detection, collision census, checkpoint/resume).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "granval/cases/case.hpp"
 #include "granval/sim/lammps.hpp"
@@ -216,6 +221,174 @@ TEST(LammpsDriver, SameSeedGivesIdenticalProfiles) {
   EXPECT_EQ(a.data, b.data);
   EXPECT_EQ(a.wall_lo[1].px, b.wall_lo[1].px);
   EXPECT_NE(a.data, d.data);
+}
+
+TEST(LammpsDriver, SteadyStateDetectedAfterHeatUp) {
+  // The shared detector (steady_state.hpp) runs after warmup_min: the start (T = 1 everywhere,
+  // linear u_x) is far from the sheared steady state, whose viscous heating raises the bulk
+  // temperature by ≈ 2× within a few mean free times, so with warmup_min = 0 the first
+  // comparison (test blocks 1 and 2) must fail and steady state come later; sampling then
+  // starts at the end of a test block, and meta.steady_state records the verdict.
+  cases::Case c = short_couette();
+  c.lammps.N = 200;
+  c.sampling.warmup_min = 0.0;
+  c.sampling.warmup_max = 200.0;
+  c.sampling.block_time = 2.0;
+  c.sampling.blocks = 1;
+  RunOptions opt;
+  opt.seed = 2;
+  opt.progress = false;
+  const LayerProfiles p = make_lammps()->run(c, opt);
+  const std::string& s = p.meta.steady_state;
+  std::printf("%s\n", s.c_str());
+  ASSERT_EQ(s.rfind("steady at t = ", 0), 0u) << s;
+  int tests = 0;
+  ASSERT_EQ(std::sscanf(s.c_str() + s.find(" after ") + 7, "%d", &tests), 1) << s;
+  EXPECT_GT(tests, 2) << s;
+  // Test blocks are whole census periods (block_time to within one), back to back from t = 0;
+  // the run is the test blocks plus the one sampling block, in whole steps of dt.
+  double t_test = 0;
+  ASSERT_EQ(std::sscanf(s.c_str() + s.find("test blocks of ") + 15, "%lf", &t_test), 1) << s;
+  EXPECT_NEAR(t_test, c.sampling.block_time, 0.01);
+  EXPECT_NEAR(p.meta.warmup_time, tests * t_test, 1e-5 * p.meta.warmup_time);  // %.6g in text
+  const double dt = c.lammps.contact_time / c.lammps.steps_per_contact;
+  EXPECT_EQ(p.meta.cost.particle_moves,
+            c.lammps.N * std::llround((p.meta.warmup_time + p.meta.block_time) / dt));
+}
+
+TEST(LammpsDriver, NoSteadyStateByWarmupMaxIsAnError) {
+  // As DSMC and EDMD: test blocks until steady, an error naming the time at warmup_max.
+  cases::Case c = short_couette();
+  c.lammps.N = 200;
+  c.sampling.warmup_min = 1.0;
+  c.sampling.warmup_max = 1.5;
+  c.sampling.block_time = 1.0;
+  RunOptions opt;
+  opt.progress = false;
+  try {
+    make_lammps()->run(c, opt);
+    FAIL() << "expected no steady state";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no steady state by t = 2"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LammpsDriver, CollisionCountIncludesWarmup) {
+  // cost.collisions (and the progress line's coll/particle, the same estimate) comes from the
+  // contact census in every phase, not only while sampling. In an elastic equilibrium gas
+  // (α = 1, equal walls at rest, started at equilibrium) the collision rate is the same in
+  // every phase, so the whole-run count must equal the sampled blocks' rate × N/2 × the whole
+  // run time; here sampling is at most 40% of the run, so a count from the sampled blocks only
+  // would come out ≥ 2.5× low. Tolerance: 5 standard errors of the block-mean rate (≈ 2% each,
+  // statistical), which also covers the counting noise of the unsampled part (≈ 1.6%).
+  cases::Case c = short_couette();
+  c.physics.alpha = 1.0;
+  c.physics.dU = 0.0;
+  c.sampling.warmup_min = 8.0;
+  c.sampling.block_time = 2.0;
+  c.sampling.blocks = 4;
+  RunOptions opt;
+  opt.seed = 8;
+  opt.progress = false;
+  const LayerProfiles p = make_lammps()->run(c, opt);
+  const int B = p.n_blocks, K = p.n_layers;
+  std::vector<double> r(B, 0.0);  // collisions per particle per unit time, per block
+  for (int b = 0; b < B; ++b) {
+    double n = 0;
+    for (int k = 0; k < K; ++k) {
+      r[b] += p.at(Field::coll_rate, b, k) * p.at(Field::n_particles, b, k);
+      n += p.at(Field::n_particles, b, k);
+    }
+    r[b] /= n;
+  }
+  double m = 0, v = 0;
+  for (double x : r) m += x / B;
+  for (double x : r) v += (x - m) * (x - m);
+  const double se = std::sqrt(v / (B - 1) / B);
+  const double t_total = p.meta.warmup_time + B * p.meta.block_time;
+  ASSERT_LE(B * p.meta.block_time, 0.41 * t_total);
+  const double expect = 0.5 * static_cast<double>(p.meta.particles) * m * t_total;
+  EXPECT_NEAR(static_cast<double>(p.meta.cost.collisions) / expect, 1.0, 5.0 * se / m);
+}
+
+// Checkpoint/resume through the shared Checkpoint format: a run stopped after block 1 and
+// resumed must give block 1 bit for bit (it is restored), the same block count, step count and
+// warm-up record, and blocks 2–3 equal to the uninterrupted run's to round-off growth. Not
+// bit-identical by construction: re-created atoms are re-sorted and re-listed by LAMMPS, so
+// force sums and periodic wraps may round differently. Measured (README.md): in homogeneous
+// cooling with N = 1500 the difference starts at 4e-14 and grows ×10 per 0.25 time units,
+// 7e-12 after 1 time unit; these two cases give 2.5e-15 and 4.7e-11. The bound 1e-6 over the 1 time
+// unit compared is far above that and far below the 0.1–0.4 that a wrong RNG state, a lost
+// accumulator or a block shifted in time gives (measured with the wall stream not restored).
+void check_resume(const cases::Case& c, std::uint64_t seed, const std::string& tag) {
+  const std::string ck =
+      (std::filesystem::temp_directory_path() / ("granval_lammps_resume_" + tag + ".h5")).string();
+  std::filesystem::remove(ck);
+  RunOptions opt;
+  opt.seed = seed;
+  opt.progress = false;
+  const LayerProfiles full = make_lammps()->run(c, opt);
+  RunOptions stop = opt;
+  stop.checkpoint_path = ck;
+  stop.stop_after_blocks = 1;
+  const LayerProfiles part = make_lammps()->run(c, stop);
+  ASSERT_EQ(part.n_blocks, 1);
+  EXPECT_NE(part.meta.steady_state.find("stopped after 1 blocks"), std::string::npos);
+  ASSERT_TRUE(std::filesystem::exists(ck));
+  RunOptions res = opt;
+  res.checkpoint_path = ck;
+  res.resume = true;
+  const LayerProfiles r = make_lammps()->run(c, res);
+  ASSERT_EQ(r.n_blocks, 3);
+  EXPECT_EQ(r.meta.cost.particle_moves, full.meta.cost.particle_moves);
+  EXPECT_EQ(r.meta.warmup_time, full.meta.warmup_time);
+  EXPECT_EQ(r.meta.steady_state, full.meta.steady_state);
+  double worst = 0;
+  for (int f = 0; f < kFieldCount; ++f) {
+    for (int k = 0; k < r.n_layers; ++k) {
+      EXPECT_EQ(r.at(Field(f), 0, k), full.at(Field(f), 0, k));
+      for (int b = 1; b < 3; ++b) {
+        // Relative to the field's own size, or to the pressure for fields that vanish (u_y, …).
+        const double a = r.at(Field(f), b, k), e = full.at(Field(f), b, k);
+        worst =
+            std::max(worst, std::abs(a - e) / (std::abs(full.at(Field::Pxx, b, k)) + std::abs(e)));
+      }
+    }
+  }
+  std::printf("resume (%s): worst relative difference in blocks 2-3: %.3g\n", tag.c_str(), worst);
+  EXPECT_LT(worst, 1e-6);
+  for (int b = 0; b < 3; ++b) {
+    for (auto [x, y] :
+         {std::pair{r.wall_lo[b], full.wall_lo[b]}, std::pair{r.wall_hi[b], full.wall_hi[b]}}) {
+      EXPECT_NEAR(x.px, y.px, 1e-6 * std::abs(y.px));
+      EXPECT_NEAR(x.energy, y.energy, 1e-6 * std::abs(y.energy));
+      EXPECT_NEAR(x.hits, y.hits, 1e-6 * y.hits);
+    }
+  }
+  // The census count carries over (a lost warm-up count would be ~half of it missing).
+  EXPECT_NEAR(static_cast<double>(r.meta.cost.collisions),
+              static_cast<double>(full.meta.cost.collisions), 1e-6 * full.meta.cost.collisions);
+  // A checkpoint of another run is refused.
+  cases::Case other = c;
+  other.physics.alpha = 0.8;
+  EXPECT_THROW(make_lammps()->run(other, res), std::runtime_error);
+  std::filesystem::remove(ck);
+}
+
+TEST(LammpsDriver, ResumeContinuesTheRun) {
+  // Sheared, between walls: the wall fix's random stream and the steady-state record carry over.
+  cases::Case c = short_couette();
+  c.lammps.N = 200;
+  c.sampling.warmup_min = 1.0;
+  c.sampling.block_time = 0.5;
+  c.sampling.blocks = 3;
+  check_resume(c, 6, "couette");
+  // Periodic (no walls): atoms are wrapped into the box on re-creation, which the layers must
+  // not notice (y_of in the driver).
+  c.physics.walls = false;
+  c.physics.dU = 0.0;
+  check_resume(c, 7, "periodic");
 }
 
 }  // namespace
