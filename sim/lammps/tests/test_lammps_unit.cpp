@@ -312,6 +312,45 @@ TEST(LammpsDriver, CollisionCountIncludesWarmup) {
   EXPECT_NEAR(static_cast<double>(p.meta.cost.collisions) / expect, 1.0, 5.0 * se / m);
 }
 
+TEST(LammpsDriver, CollisionRateIndependentOfCensusGrid) {
+  // The census runs every s_n = 4 round(t_c/2dt) steps, which is 2 t_c only when t_c/dt is
+  // even; each counted contact is weighted by s_n dt/(2 t_c). At t_c/dt = 9 the census period
+  // is 20 dt = 2.22 t_c, so unweighted the rate would come out 10% low against t_c/dt = 10
+  // (period exactly 2 t_c). Elastic periodic gas (constant rate), 40 time units each: the two
+  // rates must agree within 4 combined standard errors of the block means (≈ 1% each).
+  cases::Case c = short_couette();
+  c.physics.alpha = 1.0;
+  c.physics.walls = false;
+  c.physics.dU = 0.0;
+  c.sampling.warmup_min = 0.5;
+  c.sampling.block_time = 5.0;
+  c.sampling.blocks = 8;
+  RunOptions opt;
+  opt.seed = 9;
+  opt.progress = false;
+  auto rate = [&](double spc) {
+    c.lammps.steps_per_contact = spc;
+    const LayerProfiles p = make_lammps()->run(c, opt);
+    std::vector<double> r(p.n_blocks, 0.0);
+    for (int b = 0; b < p.n_blocks; ++b) {
+      double n = 0;
+      for (int k = 0; k < p.n_layers; ++k) {
+        r[b] += p.at(Field::coll_rate, b, k) * p.at(Field::n_particles, b, k);
+        n += p.at(Field::n_particles, b, k);
+      }
+      r[b] /= n;
+    }
+    double m = 0, v = 0;
+    for (double x : r) m += x / r.size();
+    for (double x : r) v += (x - m) * (x - m);
+    return std::pair{m, std::sqrt(v / (r.size() - 1) / r.size())};
+  };
+  const auto [r9, e9] = rate(9.0);
+  const auto [r10, e10] = rate(10.0);
+  std::printf("collision rate: t_c/dt = 9: %.4f ± %.4f, 10: %.4f ± %.4f\n", r9, e9, r10, e10);
+  EXPECT_NEAR(r9, r10, 4.0 * std::hypot(e9, e10));
+}
+
 // Checkpoint/resume through the shared Checkpoint format: a run stopped after block 1 and
 // resumed must give block 1 bit for bit (it is restored), the same block count, step count and
 // warm-up record, and blocks 2–3 equal to the uninterrupted run's to round-off growth. Not
