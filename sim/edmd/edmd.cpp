@@ -302,6 +302,7 @@ class Runner {
     }
     k.f64["r"] = r, k.f64["v"] = v, k.f64["t_last"] = st.t_last;
     k.i64["count"] = st.count, k.i64["cell"] = st.cell;
+    k.i64["grid"] = {st.grid[0], st.grid[1], st.grid[2]};
     k.put("now", st.now);
     const EdmdCounters& c = st.counters;
     k.i64["counters"] = {c.collisions, c.crossings,      c.wall_hits,
@@ -338,6 +339,9 @@ class Runner {
     st.t_last = k.array("t_last");
     st.count = k.int_array("count");
     st.cell = k.int_array("cell");
+    const auto& grid = k.int_array("grid");
+    if (grid.size() != 3) throw std::runtime_error(path + ": checkpoint has no cell grid");
+    for (int a = 0; a < 3; ++a) st.grid[a] = static_cast<int>(grid[a]);
     st.now = k.get("now");
     const auto& c = k.int_array("counters");
     if (c.size() != 6) throw std::runtime_error(path + ": bad counters");

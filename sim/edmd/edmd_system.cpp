@@ -29,7 +29,7 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<V
     : cfg_(cfg), rng_(rng) {
   if (r.size() != v.size()) throw std::invalid_argument("edmd: positions and velocities differ");
   const std::size_t N = r.size();
-  init_grid(N);
+  init_grid(N, &v, nullptr);
   for (std::size_t i = 0; i < N; ++i) {
     Particle& q = p_[i];
     q.r = r[i];
@@ -58,7 +58,7 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, const EdmdState& st, Rng* rng)
   const std::size_t N = st.r.size();
   if (st.v.size() != N || st.count.size() != N || st.cell.size() != 3 * N || st.t_last.size() != N)
     throw std::invalid_argument("edmd: inconsistent state arrays");
-  init_grid(N);
+  init_grid(N, nullptr, st.grid.data());
   now_ = st.now;
   for (std::size_t i = 0; i < N; ++i) {
     p_[i].r = st.r[i];
@@ -81,6 +81,7 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, const EdmdState& st, Rng* rng)
 EdmdState EdmdSystem::state() const {
   EdmdState st;
   st.now = now_;
+  st.grid = {nc_[0], nc_[1], nc_[2]};
   const std::size_t N = p_.size();
   st.r.resize(N);
   st.v.resize(N);
@@ -99,7 +100,7 @@ EdmdState EdmdSystem::state() const {
   return st;
 }
 
-void EdmdSystem::init_grid(std::size_t N) {
+void EdmdSystem::init_grid(std::size_t N, const std::vector<Vec3>* v, const int* nc) {
   const EdmdConfig& cfg = cfg_;
   if (cfg.d != 2 && cfg.d != 3) throw std::invalid_argument("edmd: d must be 2 or 3");
   if (!(cfg.alpha > 0.0 && cfg.alpha <= 1.0))
@@ -114,11 +115,29 @@ void EdmdSystem::init_grid(std::size_t N) {
   lo_[2] = 0.0;
   // Cell size: aim at `cell_occupancy` particles per cell, never below σ (so that contacts
   // are between neighbouring cells), at least 3 cells along each periodic axis (so that the
-  // 3^d neighbour cells are distinct and the minimum image is unique).
+  // 3^d neighbour cells are distinct and the minimum image is unique). Shape: widths in
+  // proportion to the mean |v_a| of the initial velocities (at most 4:1 to their geometric
+  // mean), which minimises the crossings Σ_a ⟨|v_a|⟩/w_a at fixed cell volume; between the
+  // walls of a sheared case the cells are longer along the flow.
   double vol = L_[0] * L_[1] * (cfg.d == 3 ? L_[2] : 1.0);
   const double n = N > 0 ? static_cast<double>(N) / vol : 1.0;
   const double w_target =
       std::max(cfg.sigma, std::pow(std::max(cfg.cell_occupancy, 1e-3) / n, 1.0 / cfg.d));
+  double shape[3] = {1.0, 1.0, 1.0};
+  if (v != nullptr && !v->empty()) {
+    double m[3] = {0.0, 0.0, 0.0};
+    for (const Vec3& u : *v) {
+      m[0] += std::abs(u.x);
+      m[1] += std::abs(u.y);
+      m[2] += std::abs(u.z);
+    }
+    double log_mean = 0.0;
+    for (int a = 0; a < cfg.d; ++a) log_mean += std::log(std::max(m[a], 1e-300)) / cfg.d;
+    for (int a = 0; a < cfg.d; ++a) {
+      const double f = m[a] / std::exp(log_mean);
+      shape[a] = std::isfinite(f) ? std::clamp(f, 0.25, 4.0) : 1.0;
+    }
+  }
   for (int a = 0; a < 3; ++a) {
     if (a == 2 && cfg.d == 2) {
       nc_[a] = 1;
@@ -127,14 +146,20 @@ void EdmdSystem::init_grid(std::size_t N) {
     }
     const bool periodic = a != 1 || !cfg.walls;
     const int n_max = static_cast<int>(std::floor(L_[a] / cfg.sigma));
-    int na = std::min(std::max(1, static_cast<int>(std::floor(L_[a] / w_target))), n_max);
-    if (periodic) {
-      if (n_max < 3)
-        throw std::invalid_argument("edmd: box side " + std::to_string(L_[a]) +
-                                    " is shorter than 3 sigma = " + std::to_string(3 * cfg.sigma));
-      na = std::max(na, 3);
+    if (periodic && n_max < 3)
+      throw std::invalid_argument("edmd: box side " + std::to_string(L_[a]) +
+                                  " is shorter than 3 sigma = " + std::to_string(3 * cfg.sigma));
+    int na = 0;
+    if (nc != nullptr) {  // the grid of a saved state
+      na = nc[a];
+      if (na < (periodic ? 3 : 1) || na > std::max(n_max, 1))
+        throw std::invalid_argument("edmd: state has an invalid cell grid");
+    } else {
+      na = std::clamp(static_cast<int>(std::floor(L_[a] / (w_target * shape[a]))), 1,
+                      std::max(n_max, 1));
+      if (periodic) na = std::max(na, 3);
     }
-    nc_[a] = std::max(na, 1);
+    nc_[a] = na;
     w_[a] = L_[a] / nc_[a];
   }
   stride_[0] = nc_[1] * nc_[2];
@@ -163,8 +188,7 @@ void EdmdSystem::sort_particles() {
   cold_.swap(cold);
   std::fill(head_.begin(), head_.end(), -1);
   for (int i = N - 1; i >= 0; --i) cell_insert(i);  // lists in increasing index order
-  ev_.assign(N, Event{});
-  cand_.assign(N, Event{});
+  s_.assign(N, Sched{});
   for (int i = 0; i < N; ++i) {
     scan_full(i);
     face_times(i);
@@ -248,8 +272,8 @@ void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, d
 // ---- the event loop -----------------------------------------------------------------------
 
 void EdmdSystem::run_until(double t) {
-  for (int i = q_top(); i >= 0 && ev_[i].t < t; i = q_top()) {
-    switch (ev_[i].kind) {
+  for (int i = q_top(); i >= 0 && s_[i].ev.t < t; i = q_top()) {
+    switch (s_[i].ev.kind()) {
       case EdmdEventKind::collision:
         on_collision(i);
         break;
@@ -274,8 +298,8 @@ void EdmdSystem::run_until(double t) {
 }
 
 void EdmdSystem::on_collision(int i) {
-  const Event e = ev_[i];
-  const int j = e.partner;
+  const Event e = s_[i].ev;
+  const int j = e.code;
   now_ = e.t;
   if (p_[j].count != e.partner_count) {  // j has changed course since the prediction
     ++cnt_.stale;
@@ -319,11 +343,12 @@ void EdmdSystem::on_collision(int i) {
 }
 
 void EdmdSystem::on_cell_crossing(int i) {
-  const Event e = ev_[i];
+  const Event e = s_[i].ev;
   now_ = e.t;
   advance(i, now_);
-  const int axis = e.partner >> 1;
-  const int dir = (e.partner & 1) ? +1 : -1;
+  const int k = -1 - e.code;  // 2·axis + (dir > 0)
+  const int axis = k >> 1;
+  const int dir = (k & 1) ? +1 : -1;
   Particle& q = p_[i];
   cell_remove(i);
   int c = cold_[i].c[axis] + dir;
@@ -334,18 +359,18 @@ void EdmdSystem::on_cell_crossing(int i) {
   (&q.r.x)[axis] = lo_[axis] + (dir > 0 ? c : c + 1) * w_[axis];
   // The flight goes on: only the face time along `axis` changes (one cell width later).
   const double face = lo_[axis] + (dir > 0 ? c + 1 : c) * w_[axis];
-  cold_[i].t_face[axis] = std::max(now_, now_ + (face - (&q.r.x)[axis]) / (&q.v.x)[axis]);
+  s_[i].t_face[axis] = std::max(now_, now_ + (face - (&q.r.x)[axis]) / (&q.v.x)[axis]);
   cell_insert(i);
   ++cnt_.crossings;
   predict_after_crossing(i, axis, dir);
 }
 
 void EdmdSystem::on_wall(int i) {
-  const Event e = ev_[i];
+  const Event e = s_[i].ev;
   now_ = e.t;
   advance(i, now_);
   Particle& q = p_[i];
-  const bool upper = e.partner > 0;
+  const bool upper = e.code == wall_code(1);
   q.r.y = upper ? lo_[1] + L_[1] : lo_[1];  // centre on the wall (SPEC §1 walls at ±h/2)
   q.v = upper ? cfg_.wall_hi.reflect(q.v, *rng_, tally_hi_)
               : cfg_.wall_lo.reflect(q.v, *rng_, tally_lo_);
@@ -427,7 +452,7 @@ void EdmdSystem::scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, cons
   for (int j = head_[cell]; j >= 0; j = p_[j].next) {
     if (j == i) continue;
     const double t = pair_time(ri, vi, j, s);
-    if (t < best.t) best = {t, j, p_[j].count, EdmdEventKind::collision};
+    if (t < best.t) best = {t, j, p_[j].count};
   }
 }
 
@@ -444,7 +469,7 @@ void EdmdSystem::scan_full(int i) {
       for (int e = 0; e < 3; ++e)
         scan_cell(i, nx.idx[a] + ny.idx[b] + nz.idx[e], ri, vi,
                   Vec3{nx.shift[a], ny.shift[b], nz.shift[e]}, best);
-  cand_[i] = best;
+  s_[i].cand = best;
 }
 
 template <int axis>
@@ -456,7 +481,7 @@ void EdmdSystem::scan_layer(int i, int base, double shift) {
   const AxisNeighbours& nw = nbr_[w][c[w]];
   const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
   const Vec3 vi = p_[i].v;
-  Event& best = cand_[i];
+  Event& best = s_[i].cand;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
       const int cell = base + nu.idx[a] + nw.idx[b];
@@ -467,14 +492,14 @@ void EdmdSystem::scan_layer(int i, int base, double shift) {
       (&s.x)[w] = nw.shift[b];
       for (int j = head_[cell]; j >= 0; j = p_[j].next) {
         const double t = pair_time(ri, vi, j, s);
-        if (t < best.t) best = {t, j, p_[j].count, EdmdEventKind::collision};
+        if (t < best.t) best = {t, j, p_[j].count};
       }
     }
 }
 
 void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
-  const Event& best = cand_[i];
-  if (best.partner >= 0 && p_[best.partner].count != best.partner_count) {
+  const Event& best = s_[i].cand;
+  if (best.code >= 0 && p_[best.code].count != best.partner_count) {
     predict_full(i);  // the cached candidate is stale: the runner-up may be anywhere
     return;
   }
@@ -498,36 +523,36 @@ void EdmdSystem::face_times(int i) {
   const Particle& q = p_[i];
   const double* r = &q.r.x;
   const double* v = &q.v.x;
-  Cold& cd = cold_[i];
+  const int* c = cold_[i].c;
+  double* t_face = s_[i].t_face;
   for (int a = 0; a < 3; ++a) {
     if (a >= cfg_.d || v[a] == 0.0) {
-      cd.t_face[a] = kInf;
+      t_face[a] = kInf;
       continue;
     }
     const int dir = v[a] > 0.0 ? 1 : 0;
-    const double face = lo_[a] + (cd.c[a] + dir) * w_[a];
-    cd.t_face[a] = std::max(now_, q.t + (face - r[a]) / v[a]);
+    const double face = lo_[a] + (c[a] + dir) * w_[a];
+    t_face[a] = std::max(now_, q.t + (face - r[a]) / v[a]);
   }
 }
 
 void EdmdSystem::next_event(int i) {
-  const Cold& cd = cold_[i];
-  Event e = cand_[i];
+  Sched& sc = s_[i];
+  Event e = sc.cand;
   for (int a = 0; a < 3; ++a) {
-    const double t = cd.t_face[a];
+    const double t = sc.t_face[a];
     if (t < e.t) {
-      const int dir = (&p_[i].v.x)[a] > 0.0 ? 1 : 0;
-      const bool wall = a == 1 && cfg_.walls && cd.c[1] == (dir ? nc_[1] - 1 : 0);
-      e = wall ? Event{t, dir, 0, EdmdEventKind::wall}
-               : Event{t, 2 * a + dir, 0, EdmdEventKind::cell_crossing};
+      const int up = (&p_[i].v.x)[a] > 0.0 ? 1 : 0;
+      const bool wall = a == 1 && cfg_.walls && cold_[i].c[1] == (up ? nc_[1] - 1 : 0);
+      e = Event{t, wall ? wall_code(up) : crossing_code(a, up), 0};
     }
   }
-  ev_[i] = e;
+  sc.ev = e;
 }
 
 void EdmdSystem::schedule(int i) {
-  next_event(i);
   q_remove(i);
+  next_event(i);
   q_insert(i);
 }
 
@@ -555,11 +580,11 @@ void EdmdSystem::cell_remove(int i) {
 
 void EdmdSystem::q_reset() {
   // Bucket width: the window (nb_ buckets, about one per particle) is kWindow times the time
-  // by which half of the pending events fall due. Chosen by measurement (bench/RESULTS.md).
+  // by which half of the pending events fall due.
   const int N = static_cast<int>(p_.size());
   scratch_.clear();
   for (int i = 0; i < N; ++i)
-    if (ev_[i].t < kInf) scratch_.push_back(ev_[i].t);
+    if (s_[i].ev.t < kInf) scratch_.push_back(s_[i].ev.t);
   nb_ = std::max(1, static_cast<int>(kBucketsPerEvent * static_cast<double>(N)));
   inv_bw_ = 1.0;
   if (!scratch_.empty()) {
@@ -571,29 +596,28 @@ void EdmdSystem::q_reset() {
     if (span > 0.0) inv_bw_ = nb_ / span;
   }
   bucket_.assign(static_cast<std::size_t>(nb_), -1);
-  ql_.assign(static_cast<std::size_t>(N), QLink{});
   cur_.clear();
   ov_head_ = -1;
-  for (int i = 0; i < N; ++i) q_insert_overflow(i);
+  for (int i = 0; i < N; ++i) q_push_list(i, ov_head_);
   q_new_window();
 }
 
-void EdmdSystem::q_insert_overflow(int i) {
-  QLink& l = ql_[i];
-  l.where = kOverflow;
-  l.prev = -1;
-  l.next = ov_head_;
-  if (l.next >= 0) ql_[l.next].prev = i;
-  ov_head_ = i;
+void EdmdSystem::q_push_list(int i, int& head) {
+  Sched& sc = s_[i];
+  sc.qprev = -1;
+  sc.qnext = head;
+  if (head >= 0) s_[head].qprev = i;
+  head = i;
 }
 
 void EdmdSystem::q_new_window() {
   // All pending events are in the overflow list: start the window at the earliest one and
   // distribute them (those beyond the new window go back to the overflow list).
   double t_min = kInf;
-  for (int j = ov_head_; j >= 0; j = ql_[j].next) t_min = std::min(t_min, ev_[j].t);
-  if (!(t_min < kInf)) {
-    cur_bucket_ = nb_;  // nothing finite pending: the calendar is empty
+  for (int j = ov_head_; j >= 0; j = s_[j].qnext) t_min = std::min(t_min, s_[j].ev.t);
+  if (!(t_min < kInf)) {  // nothing finite pending: the calendar is empty; a finite event
+    t0_ = now_;           // queued later goes to the heap (slot < nb_ ≤ cur_bucket_) or to
+    cur_bucket_ = nb_;    // the overflow list, and q_top opens a new window
     return;
   }
   t0_ = t_min;
@@ -601,58 +625,54 @@ void EdmdSystem::q_new_window() {
   int j = ov_head_;
   ov_head_ = -1;
   while (j >= 0) {
-    const int next = ql_[j].next;
+    const int next = s_[j].qnext;
     q_insert(j);
     j = next;
   }
 }
 
 void EdmdSystem::q_insert(int i) {
-  // Bucket index floor((t − t0)/bw) is non-decreasing in t, so every event in a later bucket
-  // is later than every event in the heap, and events of equal time share a bucket.
-  QLink& l = ql_[i];
-  const double x = (ev_[i].t - t0_) * inv_bw_;
+  // The bucket index is non-decreasing in t, so every event in a later bucket is later than
+  // every event in the heap, and events of equal time share a bucket.
+  const double t = s_[i].ev.t;
+  const double x = q_slot(t);
   if (x < static_cast<double>(nb_)) {
     const int b = static_cast<int>(x);
     if (b <= cur_bucket_) {
-      l.where = kInHeap;
-      cur_.push_back({ev_[i].t, i});
+      cur_.push_back({t, i});
       heap_up(static_cast<int>(cur_.size()) - 1);
-      return;
+    } else {
+      q_push_list(i, bucket_[b]);
     }
-    l.where = b;
-    l.prev = -1;
-    l.next = bucket_[b];
-    if (l.next >= 0) ql_[l.next].prev = i;
-    bucket_[b] = i;
   } else {
-    q_insert_overflow(i);
+    q_push_list(i, ov_head_);
   }
 }
 
 void EdmdSystem::q_remove(int i) {
-  QLink& l = ql_[i];
-  if (l.where == kUnqueued) return;
-  if (l.where == kInHeap) {
-    const int k = l.prev;
+  Sched& sc = s_[i];
+  const double x = q_slot(sc.ev.t);
+  const bool listed = !(x < static_cast<double>(nb_));
+  const int b = listed ? -1 : static_cast<int>(x);
+  if (!listed && b <= cur_bucket_) {  // in the heap
+    const int k = sc.qprev;
     const HeapNode last = cur_.back();
     cur_.pop_back();
     if (k < static_cast<int>(cur_.size())) {
       cur_[k] = last;
-      ql_[last.id].prev = k;
+      s_[last.id].qprev = k;
       heap_up(k);
-      heap_down(ql_[last.id].prev);
+      heap_down(s_[last.id].qprev);
     }
-  } else {
-    if (l.prev >= 0)
-      ql_[l.prev].next = l.next;
-    else if (l.where == kOverflow)
-      ov_head_ = l.next;
-    else
-      bucket_[l.where] = l.next;
-    if (l.next >= 0) ql_[l.next].prev = l.prev;
+    return;
   }
-  l.where = kUnqueued;
+  if (sc.qprev >= 0)
+    s_[sc.qprev].qnext = sc.qnext;
+  else if (listed)
+    ov_head_ = sc.qnext;
+  else
+    bucket_[b] = sc.qnext;
+  if (sc.qnext >= 0) s_[sc.qnext].qprev = sc.qprev;
 }
 
 int EdmdSystem::q_top() {
@@ -662,13 +682,20 @@ int EdmdSystem::q_top() {
       if (cur_bucket_ >= nb_) return -1;  // no finite event pending
       continue;
     }
-    // Move the next bucket into the heap.
+    // Move the next bucket into the heap, and prefetch the particles of the one after it
+    // (their events come next; the handlers would otherwise wait for memory).
     int j = bucket_[++cur_bucket_];
     bucket_[cur_bucket_] = -1;
+    if (cur_bucket_ + 1 < nb_) {
+      if (const int k = bucket_[cur_bucket_ + 1]; k >= 0) {
+        __builtin_prefetch(&s_[k]);
+        __builtin_prefetch(&p_[k]);
+        __builtin_prefetch(&cold_[k]);
+      }
+    }
     while (j >= 0) {
-      const int next = ql_[j].next;
-      ql_[j].where = kInHeap;
-      cur_.push_back({ev_[j].t, j});
+      const int next = s_[j].qnext;
+      cur_.push_back({s_[j].ev.t, j});
       heap_up(static_cast<int>(cur_.size()) - 1);
       j = next;
     }
@@ -682,11 +709,11 @@ void EdmdSystem::heap_up(int k) {
     const int parent = (k - 1) >> 1;
     if (!(x.t < cur_[parent].t)) break;
     cur_[k] = cur_[parent];
-    ql_[cur_[k].id].prev = k;
+    s_[cur_[k].id].qprev = k;
     k = parent;
   }
   cur_[k] = x;
-  ql_[x.id].prev = k;
+  s_[x.id].qprev = k;
 }
 
 void EdmdSystem::heap_down(int k) {
@@ -698,11 +725,11 @@ void EdmdSystem::heap_down(int k) {
     if (child + 1 < n && cur_[child + 1].t < cur_[child].t) ++child;
     if (!(cur_[child].t < x.t)) break;
     cur_[k] = cur_[child];
-    ql_[cur_[k].id].prev = k;
+    s_[cur_[k].id].qprev = k;
     k = child;
   }
   cur_[k] = x;
-  ql_[x.id].prev = k;
+  s_[x.id].qprev = k;
 }
 
 // ---- diagnostics --------------------------------------------------------------------------
@@ -746,8 +773,7 @@ double EdmdSystem::max_overlap() const {
 }
 
 std::size_t EdmdSystem::bytes() const {
-  return p_.size() * (sizeof(Particle) + sizeof(Cold) + 2 * sizeof(Event) + sizeof(QLink) +
-                      sizeof(double)) +
+  return p_.size() * (sizeof(Particle) + sizeof(Cold) + sizeof(Sched) + sizeof(double)) +
          (head_.size() + bucket_.size()) * sizeof(int) + cur_.capacity() * sizeof(HeapNode);
 }
 

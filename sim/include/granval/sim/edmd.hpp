@@ -38,7 +38,8 @@ struct EdmdConfig {
   ThermalWall wall_lo{1.0, 0.0, +1, 3, 1.0};  // at y = −Ly/2
   ThermalWall wall_hi{1.0, 0.0, -1, 3, 1.0};  // at y = +Ly/2
   // Cell lists: mean number of particles per cell the grid aims at (cells are never smaller
-  // than σ and there are at least 3 per dimension). Chosen by measurement (bench_edmd).
+  // than σ and there are at least 3 per dimension; their shape follows the mean |v_a| of the
+  // initial velocities). Chosen by measurement (bench_edmd).
   double cell_occupancy = 0.5;
   bool tc_model = false;  // TC model (Luding & McNamara): α → 1 if either partner collided
   double t_c = 0.0;       // less than t_c ago
@@ -63,6 +64,7 @@ struct EdmdState {
   double now = 0.0;
   std::vector<Vec3> r, v;
   std::vector<std::int64_t> count;  // per-particle collision counters
+  std::array<int, 3> grid{};        // cells per axis
   std::vector<std::int64_t> cell;   // 3 logical cell coordinates per particle
   std::vector<double> t_last;       // last collision time (TC model)
   EdmdCounters counters;
@@ -121,16 +123,32 @@ class EdmdSystem {
   };
   // Cold data, touched only by the particle's own events.
   struct Cold {
-    double t_face[3] = {0.0, 0.0, 0.0};  // when the current flight reaches the next cell face
-    int c[3] = {0, 0, 0};                // cell coordinates
-    int prev = -1;                       // previous particle in the same cell
+    int c[3] = {0, 0, 0};                                      // cell coordinates
+    int prev = -1;                                             // previous particle in the same cell
     double t_last = -std::numeric_limits<double>::infinity();  // last collision (TC model)
   };
+  // An event in 16 bytes. code ≥ 0: collision with particle `code` (whose collision counter
+  // was partner_count); −1 − (2·axis + (dir > 0)): cell crossing; −7 − (upper wall): wall.
+  static constexpr int kNoEvent = std::numeric_limits<int>::min();
+  static constexpr int crossing_code(int axis, int up) { return -1 - (2 * axis + up); }
+  static constexpr int wall_code(int up) { return -7 - up; }
   struct Event {
     double t = std::numeric_limits<double>::infinity();
-    int partner = -1;  // collision: partner; crossing: axis*2 + (dir > 0)
+    int code = kNoEvent;
     std::uint32_t partner_count = 0;
-    EdmdEventKind kind = EdmdEventKind::none;
+    EdmdEventKind kind() const {
+      return code >= 0                     ? EdmdEventKind::collision
+             : code >= crossing_code(2, 1) ? EdmdEventKind::cell_crossing
+             : code >= wall_code(1)        ? EdmdEventKind::wall
+                                           : EdmdEventKind::none;
+    }
+  };
+  // What the event loop touches of a particle besides Particle, in one cache line.
+  struct alignas(64) Sched {
+    Event ev;                            // the scheduled event
+    Event cand;                          // best collision found by the last scan
+    double t_face[3] = {0.0, 0.0, 0.0};  // when the current flight reaches the next cell face
+    int qnext = -1, qprev = -1;          // calendar list links; in the heap: qprev = position
   };
 
   // Handlers, one per event kind.
@@ -141,17 +159,19 @@ class EdmdSystem {
   // Relabels the particles in cell order (so that neighbours are neighbours in memory) and
   // predicts every event anew, at now_. Done every few collisions per particle.
   void sort_particles();
-  void init_grid(std::size_t N);  // checks cfg_, sizes the cell grid and the arrays
-  void predict_full(int i) {      // new flight (or stale candidate): scan all neighbour cells
+  // Checks cfg_, sizes the cell grid (shaped by the velocities v, or as given by nc) and the
+  // arrays.
+  void init_grid(std::size_t N, const std::vector<Vec3>* v, const int* nc);
+  void predict_full(int i) {  // new flight (or stale candidate): scan all neighbour cells
     scan_full(i);
     face_times(i);
     schedule(i);
   }
-  void scan_full(int i);   // cand_[i] = best collision with all 3^d neighbour cells
-  void face_times(int i);  // cold_[i].t_face of the current flight
+  void scan_full(int i);   // s_[i].cand = best collision with all 3^d neighbour cells
+  void face_times(int i);  // s_[i].t_face of the current flight
   void predict_after_crossing(int i, int axis, int dir);
   template <int axis>
-  void scan_layer(int i, int base, double shift);  // cand_[i] vs the new layer of cells
+  void scan_layer(int i, int base, double shift);  // s_[i].cand vs the new layer of cells
   // Neighbours of cell coordinate c along one axis, offsets −1, 0, +1 in slots 0..2: the
   // cell-index contribution (coordinate × stride, kNoCell if there is no such cell) and the
   // periodic image shift. Tabulated per axis and coordinate (init_grid).
@@ -164,8 +184,8 @@ class EdmdSystem {
   // Best collision of i (at ri with vi at now_) with the particles of one cell, seen through
   // the periodic image shift s.
   void scan_cell(int i, int cell, const Vec3& ri, const Vec3& vi, const Vec3& s, Event& best) const;
-  void schedule(int i);    // ev_[i] = min(cached collision, crossing/wall), then queue it
-  void next_event(int i);  // ev_[i] = min(cached collision, crossing/wall)
+  void schedule(int i);    // re-queues i at next_event
+  void next_event(int i);  // s_[i].ev = min(cached collision, crossing/wall)
   // Earliest contact time ≥ now_ of i (at ri with vi at now_) and j, or +inf; dr uses the
   // image of j shifted by s.
   double pair_time(const Vec3& ri, const Vec3& vi, int j, const Vec3& s) const;
@@ -185,21 +205,20 @@ class EdmdSystem {
   // linked list of particles; only the current bucket's events are ordered, in a small binary
   // heap (cur_). Events beyond the window wait unsorted in the overflow list; when the window
   // is exhausted it is rebuilt around the pending events (q_reset). O(1) per event.
-  static constexpr int kInHeap = -1, kOverflow = -2, kUnqueued = -3;
   // Window = kWindow × (time by which half the pending events fall due), kBucketsPerEvent·N
   // buckets: fewest instructions of kWindow 1–8 × 0.5–2 buckets per particle (callgrind,
   // φ = 0.007, bench/RESULTS.md).
   static constexpr double kWindow = 4.0, kBucketsPerEvent = 1.0;
-  struct QLink {
-    int next = -1, prev = -1;  // bucket/overflow list links; in the heap: prev = heap position
-    int where = kUnqueued;     // bucket index, or kInHeap / kOverflow / kUnqueued
-  };
-  void q_reset();       // rebuilds the calendar from ev_ of all particles (sizes the buckets)
+  // Where an event of time t is: bucket floor((t − t0_)/bw) if < nb_ (in the heap if it is
+  // ≤ cur_bucket_), else the overflow list. Fixed between q_reset/q_new_window, so a queued
+  // event's place follows from its time alone.
+  double q_slot(double t) const { return (t - t0_) * inv_bw_; }
+  void q_reset();       // rebuilds the calendar from the events of all particles (bucket width)
   void q_new_window();  // starts a window at the earliest pending event (all in the overflow)
   void q_insert(int i);
-  void q_insert_overflow(int i);
-  void q_remove(int i);
-  int q_top();  // particle with the earliest event, or -1 when none is finite
+  void q_push_list(int i, int& head);
+  void q_remove(int i);  // call before s_[i].ev changes
+  int q_top();           // particle with the earliest event, or -1 when none is finite
   void heap_up(int pos);
   void heap_down(int pos);
 
@@ -215,14 +234,12 @@ class EdmdSystem {
   double lo_[3];  // box lower corner
   std::vector<Particle> p_;
   std::vector<Cold> cold_;
-  std::vector<Event> ev_;    // the scheduled event of each particle
-  std::vector<Event> cand_;  // best collision found by the last scan of each particle
-  std::vector<int> head_;    // first particle of each cell
+  std::vector<Sched> s_;
+  std::vector<int> head_;  // first particle of each cell
   struct HeapNode {
     double t;
     int id;
   };
-  std::vector<QLink> ql_;        // calendar links of each particle
   std::vector<int> bucket_;      // first particle of each bucket
   std::vector<HeapNode> cur_;    // heap of the current bucket
   std::vector<double> scratch_;  // q_reset's work array
