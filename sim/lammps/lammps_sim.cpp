@@ -93,13 +93,14 @@ class Instance {
   LAMMPS* lmp_ = nullptr;
 };
 
-// Common set-up: granular spheres of diameter sigma and mass 1 (density 6/(π σ³)).
+// Common set-up: granular spheres (d = 3) or disks (d = 2, `dimension 2`: z periodic and of
+// no physical extent, every z coordinate, velocity and force 0).
 void sphere_model(Instance& L, const std::string& boundary, double x0, double x1, double y0,
-                  double y1, double z0, double z1) {
+                  double y1, double z0, double z1, int d = 3) {
   L.cmd("units lj");
   L.cmd("atom_style sphere");
   L.cmd("atom_modify map array");
-  L.cmd("dimension 3");
+  L.cmd("dimension " + std::to_string(d));
   L.cmd("boundary " + boundary);
   L.cmd("comm_modify vel yes");
   L.cmd("region box block " + num(x0) + " " + num(x1) + " " + num(y0) + " " + num(y1) + " " +
@@ -107,9 +108,14 @@ void sphere_model(Instance& L, const std::string& boundary, double x0, double x1
   L.cmd("create_box 1 box");
 }
 
-void set_spheres(Instance& L, double sigma) {
+// Diameter sigma and mass 1: for spheres through the density 6/(π σ³); for disks directly
+// (the moment of inertia does not matter: smooth particles feel no torque).
+void set_spheres(Instance& L, double sigma, int d = 3) {
   L.cmd("set type 1 diameter " + num(sigma));
-  L.cmd("set type 1 density " + num(6.0 / (std::numbers::pi * sigma * sigma * sigma)));
+  if (d == 3)
+    L.cmd("set type 1 density " + num(6.0 / (std::numbers::pi * sigma * sigma * sigma)));
+  else
+    L.cmd("set type 1 mass 1.0");
 }
 
 void hooke_pair(Instance& L, double alpha, double t_c) {
@@ -166,11 +172,12 @@ class Runner {
       : c_(c), opt_(opt), N_(opt.N.value_or(c.lammps.N)), layers_(c.sampling.layers) {
     const cases::Physics& ph = c.physics;
     validate();
-    sigma_ = sigma_for_solid_fraction(3, ph.solid_fraction);
+    sigma_ = sigma_for_solid_fraction(ph.d, ph.solid_fraction);
     g_ = make_geometry(ph, sigma_);
-    // Cross-section Lx = Lz such that N particles give n̄ in the slab.
-    L_ = std::sqrt(static_cast<double>(N_) / (g_.n_mean * g_.h));
-    area_ = L_ * L_;
+    // Cross-section (Lx = Lz for d = 3, Lx for d = 2) such that N particles give n̄ in the slab;
+    // `area_` is the wall's area (its length for d = 2).
+    area_ = static_cast<double>(N_) / (g_.n_mean * g_.h);
+    L_ = ph.d == 3 ? std::sqrt(area_) : area_;
     // Default contact time: a fixed fraction of σ/sqrt(T_max/m), the crossing time of a thermal
     // particle at the hotter wall, since the soft-sphere error grows as t_c sqrt(T/m)/σ.
     t_c_ = c.lammps.contact_time > 0.0
@@ -211,7 +218,7 @@ class Runner {
   LayerProfiles run() {
     const double cpu0 = cpu_seconds();
     const auto wall0 = std::chrono::steady_clock::now();
-    sampler_ = std::make_unique<LayerSampler>(3, g_.h, layers_, g_.n_mean, N_);
+    sampler_ = std::make_unique<LayerSampler>(c_.physics.d, g_.h, layers_, g_.n_mean, N_);
     if (opt_.resume && !opt_.checkpoint_path.empty() &&
         std::filesystem::exists(opt_.checkpoint_path))
       start_from(read_checkpoint(opt_.checkpoint_path));
@@ -299,8 +306,7 @@ class Runner {
 
   void validate() const {
     const cases::Physics& ph = c_.physics;
-    if (ph.d != 3)
-      bad("physics.d = " + std::to_string(ph.d) + ": the lammps method supports d = 3 only");
+    if (ph.d != 2 && ph.d != 3) bad("physics.d = " + std::to_string(ph.d) + ", expected 2 or 3");
     if (N_ < 2 * layers_)
       bad("lammps.N = " + std::to_string(N_) + ", expected at least 2 per layer");
     if (N_ > (1LL << 31) - 1) bad("lammps.N = " + std::to_string(N_) + " exceeds 2^31 - 1");
@@ -342,12 +348,14 @@ class Runner {
   // the linear profile between the walls.
   void start_fresh() {
     Rng rng(opt_.seed);
-    const double a = std::cbrt(L_ * L_ * g_.h / static_cast<double>(N_));
+    const bool d3 = c_.physics.d == 3;
+    const double a = d3 ? std::cbrt(area_ * g_.h / static_cast<double>(N_))
+                        : std::sqrt(area_ * g_.h / static_cast<double>(N_));
     const int nx = std::max(1, static_cast<int>(std::ceil(L_ / a)));
-    const int nz = nx;
+    const int nz = d3 ? nx : 1;
     int ny = std::max(1, static_cast<int>(std::ceil(g_.h / a)));
     while (static_cast<std::int64_t>(nx) * ny * nz < N_) ++ny;
-    const double cx = L_ / nx, cy = g_.h / ny, cz = L_ / nz;
+    const double cx = L_ / nx, cy = g_.h / ny, cz = d3 ? L_ / nz : L_;
     if (std::min({cx, cy, cz}) <= 1.05 * sigma_)
       bad("solid_fraction too large for the lattice start");
     std::vector<std::int64_t> cells(static_cast<std::size_t>(nx) * ny * nz);
@@ -362,13 +370,13 @@ class Runner {
       const double y = g_.y_lo + (iy + 0.5) * cy + jit(cy);
       xs[3 * i] = (ix + 0.5) * cx + jit(cx);
       xs[3 * i + 1] = y;
-      xs[3 * i + 2] = (iz + 0.5) * cz + jit(cz);
+      xs[3 * i + 2] = d3 ? (iz + 0.5) * cz + jit(cz) : 0.0;
       const double f = (y - g_.y_lo) / g_.h;
       const double T0 = g_.T_lo + f * (g_.T_hi - g_.T_lo);
       const double u0 = g_.walls ? g_.U_lo + f * (g_.U_hi - g_.U_lo) : 0.0;
       vs[3 * i] = u0 + std::sqrt(T0) * rng.normal();
       vs[3 * i + 1] = std::sqrt(T0) * rng.normal();
-      vs[3 * i + 2] = std::sqrt(T0) * rng.normal();
+      vs[3 * i + 2] = d3 ? std::sqrt(T0) * rng.normal() : 0.0;
     }
     build(xs, vs, nullptr);
     phase_ = kWarmup;
@@ -419,7 +427,9 @@ class Runner {
   // take the step counter from. Ends with `run 0`, LAMMPS's full set-up, so that every
   // segment can run with `pre no`.
   void build(const std::vector<double>& xs, const std::vector<double>& vs, const Checkpoint* k) {
-    sphere_model(Lm_, g_.walls ? "p f p" : "p p p", 0.0, L_, g_.y_lo, g_.y_hi, 0.0, L_);
+    const int d = c_.physics.d;
+    sphere_model(Lm_, g_.walls ? "p f p" : "p p p", 0.0, L_, g_.y_lo, g_.y_hi, d == 3 ? 0.0 : -0.5,
+                 d == 3 ? L_ : 0.5, d);
     std::vector<int> types(N_, 1);
     std::vector<LAMMPS_NS::tagint> ids(N_);
     for (std::int64_t i = 0; i < N_; ++i) ids[i] = static_cast<LAMMPS_NS::tagint>(i + 1);
@@ -427,16 +437,17 @@ class Runner {
                             vs.data(), nullptr, 0) != N_)
       throw std::runtime_error("lammps: create_atoms did not create all atoms");
     if (k != nullptr) Lm_.cmd("reset_timestep " + std::to_string(k->get_int("step")));
-    set_spheres(Lm_, sigma_);
+    set_spheres(Lm_, sigma_, d);
     hooke_pair(Lm_, g_.alpha, t_c_);
     // Skin of one diameter: few neighbours at this dilution, rare rebuilds.
     Lm_.cmd("neighbor " + num(sigma_) + " bin");
     Lm_.cmd("neigh_modify delay 0 every 1 check yes");
     Lm_.cmd("fix integrate all nve/sphere");
+    if (d == 2) Lm_.cmd("fix plane all enforce2d");
     if (g_.walls) {
       Lm_.cmd("fix walls all wall/thermal " + num(g_.y_lo) + " " + num(g_.T_lo) + " " +
-              num(g_.U_lo) + " " + num(g_.y_hi) + " " + num(g_.T_hi) + " " + num(g_.U_hi) + " 3 " +
-              std::to_string(opt_.seed ^ 0x5DEECE66DULL));
+              num(g_.U_lo) + " " + num(g_.y_hi) + " " + num(g_.T_hi) + " " + num(g_.U_hi) + " " +
+              std::to_string(d) + " " + std::to_string(opt_.seed ^ 0x5DEECE66DULL));
       wall_ = Lm_.fix<FixWallThermal>("walls");
     }
     Lm_.cmd("compute vir all stress/atom NULL pair");
@@ -574,7 +585,7 @@ class Runner {
     m.version = std::string(GRANVAL_VERSION) + " (" + GRANVAL_GIT_COMMIT + "), LAMMPS " +
                 std::to_string(Lm_->num_ver);
     m.seed = opt_.seed;
-    m.d = 3;
+    m.d = c_.physics.d;
     m.alpha = g_.alpha;
     m.h = g_.h;
     m.T_lo = g_.T_lo;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "granval/cases/case.hpp"
+#include "granval/sim/geometry.hpp"
 #include "granval/sim/lammps.hpp"
 #include "granval/sim/simulator.hpp"
 #include "lammps_internal.hpp"
@@ -119,7 +120,16 @@ cases::Case short_couette() {
   return c;
 }
 
-TEST(LammpsDriver, WallShearStressEqualsBulkPxy) {
+// The short Couette case for disks (d = 2): the same t_c in units of the disk diameter.
+cases::Case short_couette_2d() {
+  cases::Case c = short_couette();
+  c.name = "lammps_unit_couette_2d";
+  c.physics.d = 2;
+  c.lammps.contact_time = 0.1 * sigma_for_solid_fraction(2, c.physics.solid_fraction);
+  return c;
+}
+
+void check_wall_shear_stress(const cases::Case& c) {
   // Steady Couette flow has ∂_y P_xy = 0 (SPEC §2), so the x momentum the walls inject per unit
   // area and time must equal the bulk flux: x momentum balance of the gas above a plane gives
   // px_hi = −P_xy, below it px_lo = +P_xy. (layer_profiles.hpp's WallFlux comment states the
@@ -129,7 +139,8 @@ TEST(LammpsDriver, WallShearStressEqualsBulkPxy) {
   RunOptions opt;
   opt.seed = 11;
   opt.progress = false;
-  const LayerProfiles p = make_lammps()->run(short_couette(), opt);
+  const LayerProfiles p = make_lammps()->run(c, opt);
+  ASSERT_EQ(p.meta.d, c.physics.d);
   ASSERT_EQ(p.n_blocks, 6);
   ASSERT_EQ(p.wall_lo.size(), 6u);
   const int B = p.n_blocks, K = p.n_layers;
@@ -164,14 +175,19 @@ TEST(LammpsDriver, WallShearStressEqualsBulkPxy) {
   EXPECT_NEAR(n / p.meta.n_mean, 1.0, 1e-12);
 }
 
-TEST(LammpsDriver, CollisionalPressureMatchesEnskog) {
-  // The per-atom virial path (compute stress/atom → sampler) must give the collisional part of
-  // the pressure with the right sign and size: for hard spheres in homogeneous cooling,
-  // p/(nT) − 1 = 2(1+α) φ χ(φ) with χ = (1 − φ/2)/(1 − φ)³ (Enskog; = 0.0271 at α = 0.9,
-  // φ = 0.007). Tolerance: 4 standard errors of the block means, but at least 10% of the
-  // collisional part, which covers the soft-sphere shortfall at this t_c (≈ 0.6 t_c sqrt(T/m)/σ
-  // = 3%, README.md) and O(φ²) and Sonine terms left out of the formula.
+TEST(LammpsDriver, WallShearStressEqualsBulkPxy) {
+  check_wall_shear_stress(short_couette());
+}
+
+TEST(LammpsDriver, WallShearStressEqualsBulkPxy2D) {
+  check_wall_shear_stress(short_couette_2d());
+}
+
+// Mean over blocks and layers of P_ii/(d n T) − 1 in homogeneous cooling (α = 0.9, φ = 0.007,
+// t_c = 0.05 σ sqrt(m/T)), with its standard error from the block means.
+std::pair<double, double> collisional_pressure(int d) {
   cases::Case c;
+  c.physics.d = d;
   c.name = "lammps_unit_hcs";
   c.physics.alpha = 0.9;
   c.physics.walls = false;
@@ -182,8 +198,7 @@ TEST(LammpsDriver, CollisionalPressureMatchesEnskog) {
   c.sampling.warmup_min = 0.5;
   c.sampling.block_time = 1.0;
   c.lammps.N = 2000;
-  const double phi = c.physics.solid_fraction;
-  c.lammps.contact_time = 0.05 * 6.0 * std::numbers::sqrt2 * phi;
+  c.lammps.contact_time = 0.05 * sigma_for_solid_fraction(d, c.physics.solid_fraction);
   RunOptions opt;
   opt.seed = 5;
   opt.progress = false;
@@ -192,15 +207,38 @@ TEST(LammpsDriver, CollisionalPressureMatchesEnskog) {
   for (int b = 0; b < p.n_blocks; ++b) {
     for (int k = 0; k < p.n_layers; ++k) {
       const double P = p.at(Field::Pxx, b, k) + p.at(Field::Pyy, b, k) + p.at(Field::Pzz, b, k);
-      r[b] += (P / (3.0 * p.at(Field::n, b, k) * p.at(Field::T, b, k)) - 1.0) / p.n_layers;
+      r[b] += (P / (d * p.at(Field::n, b, k) * p.at(Field::T, b, k)) - 1.0) / p.n_layers;
     }
   }
   double m = 0, v = 0;
   for (double x : r) m += x / r.size();
   for (double x : r) v += (x - m) * (x - m);
-  const double se = std::sqrt(v / (r.size() - 1) / r.size());
+  return {m, std::sqrt(v / (r.size() - 1) / r.size())};
+}
+
+TEST(LammpsDriver, CollisionalPressureMatchesEnskog) {
+  // The per-atom virial path (compute stress/atom → sampler) must give the collisional part of
+  // the pressure with the right sign and size: for hard spheres in homogeneous cooling,
+  // p/(nT) − 1 = 2(1+α) φ χ(φ) with χ = (1 − φ/2)/(1 − φ)³ (Enskog; = 0.0271 at α = 0.9,
+  // φ = 0.007). Tolerance: 4 standard errors of the block means, but at least 10% of the
+  // collisional part, which covers the soft-sphere shortfall at this t_c (≈ 0.6 t_c sqrt(T/m)/σ
+  // = 3%, README.md) and O(φ²) and Sonine terms left out of the formula.
+  const auto [m, se] = collisional_pressure(3);
+  const double phi = cases::Physics{}.solid_fraction;
   const double chi = (1.0 - 0.5 * phi) / std::pow(1.0 - phi, 3);
   const double enskog = 2.0 * (1.0 + 0.9) * phi * chi;
+  EXPECT_NEAR(m, enskog, std::max(4.0 * se, 0.1 * enskog));
+}
+
+TEST(LammpsDriver, CollisionalPressureMatchesEnskog2D) {
+  // The same for disks (dimension 2): p/(nT) − 1 = (1+α) φ χ(φ), χ = (1 − 7φ/16)/(1 − φ)²
+  // (Henderson; = 0.01345 at α = 0.9, φ = 0.007, φ the area fraction). Same tolerance; the
+  // soft-disk shortfall is not measured separately (assumed of the spheres' size, 3%).
+  const auto [m, se] = collisional_pressure(2);
+  const double phi = cases::Physics{}.solid_fraction;
+  const double chi = (1.0 - 7.0 * phi / 16.0) / std::pow(1.0 - phi, 2);
+  const double enskog = (1.0 + 0.9) * phi * chi;
+  std::printf("disks: P/(2nT) - 1 = %.5f +- %.5f, Enskog %.5f\n", m, se, enskog);
   EXPECT_NEAR(m, enskog, std::max(4.0 * se, 0.1 * enskog));
 }
 
