@@ -1,6 +1,7 @@
 // Cost of the LAMMPS cross-check (sim/lammps/): atom-steps per second of a whole run through
-// sim::make_simulator("lammps") (set-up, integration, wall fix, sampling), for the default
-// contact time and resolution. Results in bench/RESULTS.md, "LAMMPS cross-check cost".
+// sim::make_simulator("lammps") (set-up, integration, wall fix, sampling; with walls also the
+// steady-state test blocks), for the default contact time and resolution, and the cost of the
+// run phases relative to each other. Results in bench/RESULTS.md, "LAMMPS cross-check cost".
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -24,8 +25,13 @@ void BM_LammpsRun(benchmark::State& state) {
   c.physics.h = 6.0;
   c.sampling.layers = 12;
   c.sampling.blocks = 2;
-  c.sampling.warmup_min = 0.5;
-  c.sampling.block_time = 1.0;
+  // Without walls: 0.5 warm-up + 2 blocks of 1. With walls the shared steady-state detector
+  // runs test blocks after warmup_min; blocks of 1 are too short for it (their 8 sub-blocks
+  // are correlated, χ²/dof ≈ 6: never steady), so the walls runs use the CI cross-check's
+  // block_time 4 and a warm-up close to its measured steady time (≈ 52 from the linear start).
+  c.sampling.warmup_min = c.physics.walls ? 44.0 : 0.5;
+  c.sampling.warmup_max = 200.0;
+  c.sampling.block_time = c.physics.walls ? 4.0 : 1.0;
   c.lammps.N = state.range(0);
   std::unique_ptr<sim::Simulator> s;
   try {
@@ -45,6 +51,45 @@ void BM_LammpsRun(benchmark::State& state) {
   state.counters["atom_steps_per_cpu_s"] = atom_steps / cpu;
   state.counters["atom_steps_per_s"] = benchmark::Counter(atom_steps, benchmark::Counter::kIsRate);
 }
+// Cost of the run phases, interleaved in one loop so that machine load affects both alike:
+// homogeneous cooling, N = 2000 (no walls, so no steady-state test blocks), once warm-up
+// dominated (4 time units of warm-up, contact census every ≈ 2 t_c only, 0.25 sampled) and once
+// sampling dominated (0.25 warm-up, 4 sampled: per-atom virial every ≈ t_c/2 and snapshots).
+void BM_LammpsPhases(benchmark::State& state) {
+  cases::Case c;
+  c.name = "bench_lammps_phases";
+  c.physics.alpha = 0.9;
+  c.physics.walls = false;
+  c.physics.T_ratio = 1.0;
+  c.physics.h = 6.0;
+  c.sampling.layers = 12;
+  c.sampling.blocks = 1;
+  c.lammps.N = 2000;
+  std::unique_ptr<sim::Simulator> s;
+  try {
+    s = sim::make_simulator("lammps");
+  } catch (const std::invalid_argument& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  sim::RunOptions opt;
+  opt.progress = false;
+  double steps[2] = {0, 0}, cpu[2] = {0, 0};
+  for (auto _ : state) {
+    for (int k = 0; k < 2; ++k) {
+      c.sampling.warmup_min = k == 0 ? 4.0 : 0.25;
+      c.sampling.block_time = k == 0 ? 0.25 : 4.0;
+      const sim::LayerProfiles p = s->run(c, opt);
+      steps[k] += static_cast<double>(p.meta.cost.particle_moves);
+      cpu[k] += p.meta.cost.cpu_s;
+    }
+  }
+  state.counters["warmup_atom_steps_per_cpu_s"] = steps[0] / cpu[0];
+  state.counters["sampling_atom_steps_per_cpu_s"] = steps[1] / cpu[1];
+  state.counters["sampling_over_warmup_cost"] = (cpu[1] / steps[1]) / (cpu[0] / steps[0]);
+}
+BENCHMARK(BM_LammpsPhases)->Unit(benchmark::kSecond)->Iterations(3);
+
 BENCHMARK(BM_LammpsRun)
     ->Args({2000, 0})
     ->Args({800, 1})
