@@ -536,7 +536,7 @@ void EdmdSystem::face_times(int i) {
   }
 }
 
-void EdmdSystem::next_event(int i) {
+inline void EdmdSystem::next_event(int i) {
   Sched& sc = s_[i];
   Event e = sc.cand;
   for (int a = 0; a < 3; ++a) {
@@ -550,7 +550,7 @@ void EdmdSystem::next_event(int i) {
   sc.ev = e;
 }
 
-void EdmdSystem::schedule(int i) {
+inline void EdmdSystem::schedule(int i) {
   q_remove(i);
   next_event(i);
   q_insert(i);
@@ -560,20 +560,17 @@ void EdmdSystem::schedule(int i) {
 
 void EdmdSystem::cell_insert(int i) {
   const int c = cell_of(i);
-  cold_[i].prev = -1;
   p_[i].next = head_[c];
-  if (head_[c] >= 0) cold_[head_[c]].prev = i;
   head_[c] = i;
 }
 
 void EdmdSystem::cell_remove(int i) {
-  const int prev = cold_[i].prev, next = p_[i].next;
-  if (prev >= 0)
-    p_[prev].next = next;
-  else
-    head_[cell_of(i)] = next;
-  if (next >= 0) cold_[next].prev = prev;
-  p_[i].next = cold_[i].prev = -1;
+  // Singly linked: cells hold ~1 particle, so finding the predecessor is cheaper than keeping
+  // (and updating) a backward link in another particle's record.
+  int* link = &head_[cell_of(i)];
+  while (*link != i) link = &p_[*link].next;
+  *link = p_[i].next;
+  p_[i].next = -1;
 }
 
 // ---- event calendar -----------------------------------------------------------------------
@@ -631,7 +628,7 @@ void EdmdSystem::q_new_window() {
   }
 }
 
-void EdmdSystem::q_insert(int i) {
+inline void EdmdSystem::q_insert(int i) {
   // The bucket index is non-decreasing in t, so every event in a later bucket is later than
   // every event in the heap, and events of equal time share a bucket.
   const double t = s_[i].ev.t;
@@ -649,7 +646,7 @@ void EdmdSystem::q_insert(int i) {
   }
 }
 
-void EdmdSystem::q_remove(int i) {
+inline void EdmdSystem::q_remove(int i) {
   Sched& sc = s_[i];
   const double x = q_slot(sc.ev.t);
   const bool listed = !(x < static_cast<double>(nb_));
@@ -675,7 +672,7 @@ void EdmdSystem::q_remove(int i) {
   if (sc.qnext >= 0) s_[sc.qnext].qprev = sc.qprev;
 }
 
-int EdmdSystem::q_top() {
+inline int EdmdSystem::q_top() {
   while (cur_.empty()) {
     if (cur_bucket_ + 1 >= nb_) {  // window exhausted: every pending event is in the overflow
       q_new_window();

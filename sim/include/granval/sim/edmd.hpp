@@ -124,7 +124,6 @@ class EdmdSystem {
   // Cold data, touched only by the particle's own events.
   struct Cold {
     int c[3] = {0, 0, 0};                                      // cell coordinates
-    int prev = -1;                                             // previous particle in the same cell
     double t_last = -std::numeric_limits<double>::infinity();  // last collision (TC model)
   };
   // An event in 16 bytes. code ≥ 0: collision with particle `code` (whose collision counter
