@@ -468,5 +468,49 @@ TEST(LammpsDriver, ResumeContinuesTheRun) {
   check_resume(c, 7, "periodic");
 }
 
+TEST(LammpsDriver, ResumeDuringSteadyStateTests) {
+  // A checkpoint written during the steady-state test phase (checkpoint_every_s = 0: after
+  // every segment) carries the phase, the test count and the previous test block. The
+  // uninterrupted run (SteadyStateDetectedAfterHeatUp's) is steady at t = 9.98 after 5 test
+  // blocks of 2; a run that gives up at warmup_max = 7.9 leaves its checkpoint after test 4 at
+  // t = 8, and resumed with warmup_max = 200 it must declare steady state at the same time
+  // after the same number of tests and run the same number of steps. Without the previous test
+  // block it could not compare before test 6 (t = 12); re-running tests 1–4 would change the
+  // step count. The χ² numbers are not compared: 2 time units after the resume the sheared
+  // gas's trajectories have already diverged (measured χ²/dof(T) 2.06 vs 1.95), and so have
+  // the sampled values after them.
+  cases::Case c = short_couette();
+  c.lammps.N = 200;
+  c.sampling.warmup_min = 0.0;
+  c.sampling.warmup_max = 200.0;
+  c.sampling.block_time = 2.0;
+  c.sampling.blocks = 1;
+  const std::string ck =
+      (std::filesystem::temp_directory_path() / "granval_lammps_resume_tests.h5").string();
+  std::filesystem::remove(ck);
+  RunOptions opt;
+  opt.seed = 2;
+  opt.progress = false;
+  const LayerProfiles full = make_lammps()->run(c, opt);
+  cases::Case early = c;
+  early.sampling.warmup_max = 7.9;
+  RunOptions ckopt = opt;
+  ckopt.checkpoint_path = ck;
+  ckopt.checkpoint_every_s = 0.0;
+  EXPECT_THROW(make_lammps()->run(early, ckopt), std::runtime_error);
+  ASSERT_TRUE(std::filesystem::exists(ck));
+  ckopt.resume = true;
+  const LayerProfiles r = make_lammps()->run(c, ckopt);
+  const auto verdict_time = [](const std::string& t) { return t.substr(0, t.find(':')); };
+  EXPECT_EQ(verdict_time(r.meta.steady_state), verdict_time(full.meta.steady_state))
+      << r.meta.steady_state;
+  EXPECT_EQ(verdict_time(full.meta.steady_state),
+            "steady at t = 9.97869 after 5 test blocks of 1.99574");
+  EXPECT_EQ(r.meta.warmup_time, full.meta.warmup_time);
+  EXPECT_EQ(r.meta.cost.particle_moves, full.meta.cost.particle_moves);
+  ASSERT_EQ(r.n_blocks, 1);
+  std::filesystem::remove(ck);
+}
+
 }  // namespace
 }  // namespace granval::sim::lammps
