@@ -15,14 +15,14 @@ namespace {
 
 using namespace granval::sim;
 
-// args: phi × 1000, alpha × 100, walls (0/1), cell occupancy × 10.
+// args: phi × 1000, alpha × 100, walls (0/1), cell occupancy × 100.
 EdmdConfig make_config(const benchmark::State& st, std::int64_t N) {
   EdmdConfig cfg;
   const double phi = st.range(0) / 1000.0;
   cfg.sigma = sigma_for_solid_fraction(3, phi);
   cfg.alpha = st.range(1) / 100.0;
   cfg.walls = st.range(2) != 0;
-  cfg.cell_occupancy = st.range(3) / 10.0;
+  cfg.cell_occupancy = st.range(3) / 100.0;
   const double n = n_sigma_for_unit_mfp(3) / (cfg.sigma * cfg.sigma);
   if (cfg.walls) {
     cfg.Ly = 15.0;
@@ -63,22 +63,22 @@ void BM_Edmd(benchmark::State& st) {
   st.counters["cells"] = static_cast<double>(nc[0]) * nc[1] * nc[2];
 }
 
-// Main table: φ ∈ {0.007, 0.05} × α ∈ {1, 0.9} × {periodic, walls}, default occupancy 0.5.
+// Main table: φ ∈ {0.007, 0.05} × α ∈ {1, 0.9} × {periodic, walls}, default occupancy 0.35.
 BENCHMARK(BM_Edmd)
-    ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e1"})
-    ->ArgsProduct({{7, 50}, {100, 90}, {0, 1}, {5}})
+    ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e2"})
+    ->ArgsProduct({{7, 50}, {100, 90}, {0, 1}, {35}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 // Cell-size study at φ = 0.007 with walls (system E): mean particles per cell.
 BENCHMARK(BM_Edmd)
-    ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e1"})
-    ->ArgsProduct({{7}, {90}, {1}, {3, 5, 10, 20, 50}})
+    ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e2"})
+    ->ArgsProduct({{7}, {90}, {1}, {20, 35, 50, 100, 200}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 // Cell-size study at φ = 0.05, periodic.
 BENCHMARK(BM_Edmd)
-    ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e1"})
-    ->ArgsProduct({{50}, {100}, {0}, {3, 5, 10, 20}})
+    ->ArgNames({"phi_e3", "alpha_e2", "walls", "occ_e2"})
+    ->ArgsProduct({{50}, {100}, {0}, {20, 35, 50, 100}})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 

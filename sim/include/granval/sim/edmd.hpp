@@ -40,7 +40,7 @@ struct EdmdConfig {
   // Cell lists: mean number of particles per cell the grid aims at (cells are never smaller
   // than σ and there are at least 3 per dimension; their shape follows the mean |v_a| of the
   // initial velocities). Chosen by measurement (bench_edmd).
-  double cell_occupancy = 0.5;
+  double cell_occupancy = 0.35;
   bool tc_model = false;  // TC model (Luding & McNamara): α → 1 if either partner collided
   double t_c = 0.0;       // less than t_c ago
 };
@@ -258,7 +258,7 @@ class EdmdSimulator : public Simulator {
   LayerProfiles run(const cases::Case& c, const RunOptions& opt) override;
 
   // Knob not in the case file (performance only, no effect on physics).
-  double cell_occupancy = 0.5;
+  double cell_occupancy = 0.35;
 };
 
 std::unique_ptr<Simulator> make_edmd();
