@@ -590,7 +590,7 @@ void EdmdSystem::q_reset() {
     std::nth_element(scratch_.begin(), mid, scratch_.end());
     double span = kWindow * (*mid - t_min);
     if (!(span > 0.0)) span = *std::max_element(scratch_.begin(), scratch_.end()) - t_min;
-    if (span > 0.0) inv_bw_ = nb_ / span;
+    if (span > 0.0 && std::isfinite(nb_ / span)) inv_bw_ = nb_ / span;
   }
   bucket_.assign(static_cast<std::size_t>(nb_), -1);
   cur_.clear();

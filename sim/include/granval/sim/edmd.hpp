@@ -203,10 +203,10 @@ class EdmdSystem {
   // [t0_, t0_ + nb_·bw) is cut into nb_ buckets of width bw; a bucket is an unsorted doubly
   // linked list of particles; only the current bucket's events are ordered, in a small binary
   // heap (cur_). Events beyond the window wait unsorted in the overflow list; when the window
-  // is exhausted it is rebuilt around the pending events (q_reset). O(1) per event.
-  // Window = kWindow × (time by which half the pending events fall due), kBucketsPerEvent·N
-  // buckets: fewest instructions of kWindow 1–8 × 0.5–2 buckets per particle (callgrind,
-  // φ = 0.007, bench/RESULTS.md).
+  // is exhausted a new one starts at the earliest pending event (q_new_window). O(1) per
+  // event. Window = kWindow × (time by which half the pending events fall due, set by q_reset
+  // at every resync), kBucketsPerEvent·N buckets: within 1% of the fewest instructions over
+  // kWindow 1–8 × 0.5–2 buckets per particle (callgrind, φ = 0.007, bench/RESULTS.md).
   static constexpr double kWindow = 4.0, kBucketsPerEvent = 1.0;
   // Where an event of time t is: bucket floor((t − t0_)/bw) if < nb_ (in the heap if it is
   // ≤ cur_bucket_), else the overflow list. Fixed between q_reset/q_new_window, so a queued
