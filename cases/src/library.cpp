@@ -20,7 +20,9 @@ const std::vector<std::string>& rule_quantities() {
   return q;
 }
 const std::vector<std::string>& rule_references() {
-  static const std::vector<std::string> r = {"expected", "grad", "ns", "baseline", "exact"};
+  // A method name compares with the same case run by that method (a cross-check).
+  static const std::vector<std::string> r = {"expected", "grad", "ns",   "baseline",
+                                             "exact",    "dsmc", "edmd", "lammps"};
   return r;
 }
 const std::vector<std::string>& rule_kinds() {
@@ -84,9 +86,9 @@ std::vector<std::string> sweep_files(const std::string& dir) {
 std::vector<Preset> load_presets(const std::string& path) {
   detail::Reader r{path, {}};
   const toml::table root = detail::parse_toml(detail::read_text(path), path);
-  const std::vector<std::string> keys = {"description",  "cases",     "sweeps", "methods",
-                                         "N_scale",      "N_min",     "blocks", "block_time_scale",
-                                         "warmup_scale", "budget_min"};
+  const std::vector<std::string> keys = {"description",      "cases",        "sweeps",    "methods",
+                                         "extra_runs",       "N_scale",      "N_min",     "blocks",
+                                         "block_time_scale", "warmup_scale", "budget_min"};
   std::vector<Preset> out;
   for (auto&& [k, v] : root) {
     const std::string name(k.str());
@@ -98,6 +100,7 @@ std::vector<Preset> load_presets(const std::string& path) {
     r.read(*t, name, "cases", p.cases);
     r.read(*t, name, "sweeps", p.sweeps);
     r.read(*t, name, "methods", p.methods);
+    r.read(*t, name, "extra_runs", p.extra_runs);
     r.read(*t, name, "N_scale", p.N_scale);
     r.read(*t, name, "N_min", p.N_min);
     if (r.get(*t, name, "blocks")) {
@@ -120,6 +123,9 @@ std::vector<Preset> load_presets(const std::string& path) {
     if (!(p.warmup_scale > 0))
       c.bad(name + ".warmup_scale", detail::fmt_num(p.warmup_scale), "warmup_scale > 0");
     for (const auto& m : p.methods) c.in(name + ".methods", m, method_names());
+    for (const auto& e : p.extra_runs)
+      if (e.find('.') == std::string::npos)
+        c.bad(name + ".extra_runs", "\"" + e + "\"", "patterns of the form <case>.<method>");
     if (p.cases.empty() && p.sweeps.empty())
       c.bad(name + ".cases", "[]", "at least one case or sweep pattern");
     out.push_back(std::move(p));
@@ -152,12 +158,19 @@ Case apply_preset(const Case& c, const Preset& p) {
   if (!p.methods.empty()) {
     std::vector<std::string> keep;
     for (const auto& m : c.methods)
-      if (std::find(p.methods.begin(), p.methods.end(), m) != p.methods.end()) keep.push_back(m);
+      if (std::find(p.methods.begin(), p.methods.end(), m) != p.methods.end() ||
+          std::any_of(p.extra_runs.begin(), p.extra_runs.end(),
+                      [&](const std::string& pat) { return glob_match(pat, c.name + "." + m); }))
+        keep.push_back(m);
     out.methods = keep;  // may be empty: the preset does not run this case
     if (keep.empty()) return out;
-    // Rules restricted to methods the preset does not run are dropped with them.
+    // Rules restricted to methods the preset does not run are dropped with them, and so are
+    // cross-checks against a method it does not run.
     std::vector<Rule> rules;
     for (auto r : out.rules) {
+      const bool ref_method = std::find(method_names().begin(), method_names().end(),
+                                        r.reference) != method_names().end();
+      if (ref_method && std::find(keep.begin(), keep.end(), r.reference) == keep.end()) continue;
       std::vector<std::string> rm;
       for (const auto& m : r.methods)
         if (std::find(keep.begin(), keep.end(), m) != keep.end()) rm.push_back(m);

@@ -457,6 +457,16 @@ void check(const Case& c, const Checker& k) {
       kr.bad(rp + ".reference", "\"expected\"",
              "an expected_class in the case for reference \"expected\"");
     for (const auto& m : r.methods) kr.in(rp + ".methods", m, c.methods);
+    const auto& ms = method_names();
+    if (std::find(ms.begin(), ms.end(), r.reference) != ms.end()) {
+      // A cross-check: the reference method must run this case, and the rule must name the
+      // methods checked against it (not the reference itself).
+      kr.in(rp + ".reference", r.reference, c.methods);
+      if (r.methods.empty() ||
+          std::find(r.methods.begin(), r.methods.end(), r.reference) != r.methods.end())
+        kr.bad(rp + ".methods", "[" + detail::join(r.methods) + "]",
+               "the methods checked against \"" + r.reference + "\", without it");
+    }
   }
 }
 

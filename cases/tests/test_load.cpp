@@ -193,12 +193,36 @@ TEST(CaseLoader, EveryRangeErrorByMessage) {
       {"source = \"seed\"", "source = \"seed\"\nmethods = [\"edmd\"]",
        "rules[0].methods = \"edmd\", expected one of: dsmc"},
       {"id = \"class\"", "id = \"a b\"", "rules[0].id = \"a b\", expected letters, digits"},
+      {"reference = \"expected\"", "reference = \"edmd\"",
+       "rules[0].reference = \"edmd\", expected one of: dsmc"},
+      {"methods = [\"dsmc\"]\n", "methods = [\"dsmc\", \"edmd\"]\n",
+       "no error: the base text with two methods is valid"},
   };
   for (const auto& c : t) {
     SCOPED_TRACE(c.to);
     const std::string e = error_of(replace(kGood, c.from, c.to));
-    EXPECT_NE(e.find(c.msg), std::string::npos) << "got: " << e;
+    if (std::string(c.msg).rfind("no error", 0) == 0)
+      EXPECT_EQ(e, "");
+    else
+      EXPECT_NE(e.find(c.msg), std::string::npos) << "got: " << e;
   }
+}
+
+TEST(CaseLoader, CrossCheckRuleNamesItsMethods) {
+  // reference = <method>: a cross-check of the rule's methods against that method, which must
+  // run the case; the rule must list the methods it checks, without the reference itself.
+  const std::string two =
+      replace(kGood, "methods = [\"dsmc\"]\n", "methods = [\"dsmc\", \"edmd\"]\n");
+  const std::string xc = replace(two, "reference = \"expected\"", "reference = \"dsmc\"");
+  EXPECT_NE(error_of(xc).find("rules[0].methods = [], expected the methods checked against "
+                              "\"dsmc\", without it"),
+            std::string::npos)
+      << error_of(xc);
+  EXPECT_NE(error_of(replace(xc, "source = \"seed\"", "source = \"seed\"\nmethods = [\"dsmc\"]"))
+                .find("rules[0].methods = [dsmc], expected the methods checked against"),
+            std::string::npos);
+  EXPECT_EQ(error_of(replace(xc, "source = \"seed\"", "source = \"seed\"\nmethods = [\"edmd\"]")),
+            "");
 }
 
 TEST(CaseLoader, DuplicateRuleIdIsAnError) {
@@ -291,6 +315,32 @@ TEST(Presets, ScaleResolutionAsDocumented) {
   EXPECT_EQ(rel.sampling.blocks, a.sampling.blocks);
   EXPECT_EQ(rel.methods, a.methods);
   for (const char* n : {"ci", "default", "release"}) EXPECT_NO_THROW(gc::find_preset(presets, n));
+}
+
+TEST(Presets, ExtraRunsAddMethodsToMatchingCasesOnly) {
+  // extra_runs globs on <case>.<method> widen `methods` for the matching cases; cross-check
+  // rules against a method the preset does not run are dropped.
+  gc::Preset p;
+  p.name = "p";
+  p.methods = {"dsmc"};
+  p.extra_runs = {"system_E.edmd"};
+  const gc::Case e = gc::apply_preset(gc::load_case(kDir + "/system_E.toml"), p);
+  EXPECT_EQ(e.methods, (std::vector<std::string>{"dsmc", "edmd"}));
+  const gc::Case a = gc::apply_preset(gc::load_case(kDir + "/system_A.toml"), p);
+  EXPECT_EQ(a.methods, std::vector<std::string>{"dsmc"});
+  for (const auto& r : a.rules) EXPECT_NE(r.reference, "dsmc") << r.id;
+  std::ofstream(testing::TempDir() + "/presets.toml")
+      << "[x]\ncases = [\"*\"]\nextra_runs = [\"system_E\"]\n";
+  try {
+    gc::load_presets(testing::TempDir() + "/presets.toml");
+    FAIL();
+  } catch (const gc::CaseError& err) {
+    EXPECT_NE(std::string(err.what())
+                  .find("x.extra_runs = \"system_E\", expected patterns of "
+                        "the form <case>.<method>"),
+              std::string::npos)
+        << err.what();
+  }
 }
 
 TEST(Presets, UnknownPresetAndBadScaleAreErrors) {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "granval/cases/library.hpp"
 #include "granval/theory/coefficients.hpp"
 
 namespace granval::validation {
@@ -205,14 +206,40 @@ Ref reference_for(const Measured& m, const cases::Rule& r, const JudgeContext& c
     }
     ref.note = "baseline" +
                (ctx.baseline->seed ? fmt::format(" (seed {})", ctx.baseline->seed) : std::string());
+  } else if (is_in(cases::method_names(), r.reference)) {
+    const auto it = ctx.peers.find(r.reference);
+    if (it == ctx.peers.end()) {
+      ref.skip = "no measured " + r.reference + " run of this case in this validation";
+      return ref;
+    }
+    const Measured& p = it->second;
+    if (is_in(kDiscrete, q)) {
+      const bool own = q == "class"
+                           ? m.classification.gamma_sign != 0 && m.classification.Phi_sign != 0
+                           : discrete(m, q) != 0;
+      const bool peer = q == "class"
+                            ? p.classification.gamma_sign != 0 && p.classification.Phi_sign != 0
+                            : discrete(p, q) != 0;
+      if (!own || !peer) {
+        ref.skip =
+            fmt::format("sign not significant in {} ({} | {}: {})", !own ? m.method : r.reference,
+                        m.classification.reason, r.reference, p.classification.reason);
+        return ref;
+      }
+      ref.value = discrete(p, q);
+    } else {
+      const Value b = numeric(p, q);
+      ref.value = b.value;
+      ref.err = std::isfinite(b.err) ? b.err : 0.0;
+    }
+    ref.note = r.reference + " run" + (p.seed ? fmt::format(" (seed {})", p.seed) : std::string());
   } else if (r.reference == "exact") {
     if (!r.value) bad_rule(r, "reference \"exact\" needs a value");
     ref.value = *r.value;
     ref.note = "exact value";
   } else {
     bad_rule(r, "unknown reference \"" + r.reference +
-                    "\" (valid: grad, ns, expected, baseline, "
-                    "exact)");
+                    "\" (valid: grad, ns, expected, baseline, exact, dsmc, edmd, lammps)");
   }
   return ref;
 }
@@ -243,7 +270,8 @@ const std::vector<std::string>& judge_quantities() {
 }
 
 const std::vector<std::string>& judge_references() {
-  static const std::vector<std::string> r = {"grad", "ns", "expected", "baseline", "exact"};
+  static const std::vector<std::string> r = {"grad",  "ns",   "expected", "baseline",
+                                             "exact", "dsmc", "edmd",     "lammps"};
   return r;
 }
 

@@ -290,7 +290,8 @@ std::optional<Value> baseline_value(const nlohmann::json& b, const std::string& 
 }  // namespace
 
 std::vector<Verdict> judge_run(const CaseRun& run, const std::optional<nlohmann::json>& baseline,
-                               const std::string& preset, const std::string& only) {
+                               const std::string& preset, const std::string& only,
+                               const std::vector<const CaseRun*>& peers) {
   std::vector<Verdict> out;
   std::vector<cases::Rule> for_judge;
   std::vector<std::size_t> judge_slot;  // where judge()'s verdicts go, to keep file order
@@ -375,6 +376,9 @@ std::vector<Verdict> judge_run(const CaseRun& run, const std::optional<nlohmann:
   if (!for_judge.empty()) {
     JudgeContext ctx;
     ctx.expected_class = run.c.expected_class;
+    for (const CaseRun* p : peers)
+      if (p && p->measured && p->c.name == run.c.name && p->method != run.method)
+        ctx.peers.emplace(p->method, *p->measured);
     const std::vector<Verdict> j = judge(*run.measured, for_judge, ctx);
     for (std::size_t i = 0; i < judge_slot.size(); ++i) {
       if (i < j.size()) {

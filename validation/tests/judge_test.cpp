@@ -187,6 +187,45 @@ TEST(Judge, BaselineWithinCombinedError) {
   EXPECT_EQ(one(m, rule("eta", "baseline")).outcome, gv::Outcome::skipped);
 }
 
+TEST(Judge, CrossCheckAgainstAnotherMethod) {
+  // Reference "dsmc" (a method): the same case measured by that method in this validation
+  // (ctx.peers), numbers within the combined error of both, like a baseline. Signs and class
+  // are compared only where both runs' signs are significant; an absent peer skips.
+  auto m = sample();
+  m.method = "edmd";
+  gv::JudgeContext ctx;
+  ctx.peers.emplace("dsmc", sample());
+  Rule r = rule("a", "dsmc");
+  r.methods = {"edmd"};
+  m.a = {0.3035, 0.001};  // allowed 2·sqrt(2)·0.001 = 0.00283
+  EXPECT_EQ(one(m, r, ctx).outcome, gv::Outcome::fail);
+  r.tol_rel = 0.02;  // + 0.02·0.30 = 0.006
+  EXPECT_EQ(one(m, r, ctx).outcome, gv::Outcome::pass);
+  EXPECT_NEAR(one(m, r, ctx).allowed, 2 * std::sqrt(2.0) * 0.001 + 0.006, 1e-12);
+  EXPECT_EQ(one(m, r).outcome, gv::Outcome::skipped) << "no dsmc run";
+
+  Rule g = rule("gamma_sign", "dsmc");
+  g.methods = {"edmd"};
+  Rule c = rule("class", "dsmc");
+  c.methods = {"edmd"};
+  EXPECT_EQ(one(m, g, ctx).outcome, gv::Outcome::pass);
+  EXPECT_EQ(one(m, c, ctx).outcome, gv::Outcome::pass);
+  m.classification.gamma_sign = 1;
+  m.classification.cls = FlowClass::XTu;
+  m.classification.Phi_sign = -1;
+  EXPECT_EQ(one(m, g, ctx).outcome, gv::Outcome::fail);
+  EXPECT_EQ(one(m, c, ctx).outcome, gv::Outcome::fail);
+  m.classification.gamma_sign = 0;  // γ not significant in edmd: nothing to compare
+  m.classification.cls = FlowClass::LTu;
+  EXPECT_EQ(one(m, g, ctx).outcome, gv::Outcome::skipped);
+  EXPECT_EQ(one(m, c, ctx).outcome, gv::Outcome::skipped);
+  m.classification.gamma_sign = -1;  // γ agrees, Φ differs but is not significant in dsmc
+  m.classification.cls = FlowClass::CTu_XTy;
+  ctx.peers["dsmc"].classification.Phi_sign = 0;
+  EXPECT_EQ(one(m, g, ctx).outcome, gv::Outcome::pass);
+  EXPECT_EQ(one(m, c, ctx).outcome, gv::Outcome::skipped);
+}
+
 TEST(Judge, MethodFilterAndNaN) {
   // A rule restricted to other methods is skipped; a NaN measurement is a miss, not a pass.
   auto m = sample();

@@ -121,8 +121,14 @@ Selection select(const Options& o, const std::string& lib, const cases::Preset& 
   }
   for (const auto& c0 : to_run) {
     const cases::Case c = cases::apply_preset(c0, preset);
+    // With --method, the other methods this case's cross-check rules compare with are run
+    // (or reused) too, except by a fixture (--simulate-only), which stores its own run only.
+    std::set<std::string> refs;
+    for (const auto& r : c.rules)
+      if (std::find(r.methods.begin(), r.methods.end(), o.method) != r.methods.end())
+        refs.insert(r.reference);
     for (const auto& m : c.methods) {
-      if (!o.method.empty() && m != o.method) continue;
+      if (!o.method.empty() && m != o.method && (o.simulate_only || !refs.count(m))) continue;
       gv::CaseRun r;
       r.c = c;
       r.method = m;
@@ -298,9 +304,11 @@ Command add_validate(CLI::App& app) {
               ++bad, std::fprintf(stderr, "%s: %s\n", r.key().c_str(), r.error.c_str());
           return bad ? 1 : 0;
         }
+        std::vector<const gv::CaseRun*> all_runs;
+        for (const auto& r : sel.runs) all_runs.push_back(&r);
         for (auto& r : sel.runs) {
-          r.verdicts =
-              gv::judge_run(r, gv::read_baseline(bdir, r.c.name, r.method), preset.name, o->rules);
+          r.verdicts = gv::judge_run(r, gv::read_baseline(bdir, r.c.name, r.method), preset.name,
+                                     o->rules, all_runs);
         }
         for (const auto& s : sel.sweeps) {
           std::vector<const gv::CaseRun*> members;

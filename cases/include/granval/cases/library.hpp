@@ -30,6 +30,9 @@ struct Preset {
   std::vector<std::string> cases;    // glob patterns on case names ("system_*")
   std::vector<std::string> sweeps;   // glob patterns on sweep names
   std::vector<std::string> methods;  // methods run (intersected with each case's); empty = all
+  // Globs on "<case>.<method>": runs added although their method is not in `methods`
+  // (the ci preset's MD and LAMMPS cross-checks).
+  std::vector<std::string> extra_runs;
   double N_scale = 1.0;
   std::int64_t N_min = 0;
   std::optional<int> blocks;

@@ -15,6 +15,10 @@
 //   expected  the case's expected class: class, gamma_sign, Phi_sign (signs of that class).
 //   baseline  ctx.baseline, any quantity, within the combined error of both.
 //   exact     rule.value, any numeric quantity.
+//   dsmc, edmd, lammps  the same case measured by that method in the same validation
+//             (ctx.peers): any numeric quantity within the combined error of both; class and
+//             signs are compared only where both runs' signs are significant (a 0 sign, or for
+//             class any 0 sign, in either run skips the rule). Skipped when that run is absent.
 // Outcome: pass if |diff| <= allowed = n_sigma·sqrt(σ_m² + σ_ref²) + tol_abs + tol_rel·|ref|
 // (discrete quantities: pass if equal); a miss is fail, or known-deviation when
 // rule.known_deviation; skipped when the rule does not apply (method not listed, no expected
@@ -23,6 +27,7 @@
 // value), throws std::invalid_argument naming the rule.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,6 +52,7 @@ struct Verdict {
 struct JudgeContext {
   std::optional<std::string> expected_class;  // from the case
   std::optional<Measured> baseline;           // committed release result, if any
+  std::map<std::string, Measured> peers;      // same case by other methods, by method name
 };
 
 std::vector<Verdict> judge(const Measured& m, const std::vector<cases::Rule>& rules,

@@ -79,9 +79,12 @@ HarnessValue harness_quantity(const sim::LayerProfiles& p, const std::string& qu
 
 // Every rule of the run's case that applies to its method: harness quantities and baselines
 // here, the rest through validation::judge. `only` (glob, "" = all) selects rules by id.
-// A failed run (error set) fails every selected rule with the error as message.
+// `peers`: runs of the same case by other methods, the references of cross-check rules
+// (reference = a method name). A failed run (error set) fails every selected rule with the
+// error as message.
 std::vector<Verdict> judge_run(const CaseRun& run, const std::optional<nlohmann::json>& baseline,
-                               const std::string& preset, const std::string& only = "");
+                               const std::string& preset, const std::string& only = "",
+                               const std::vector<const CaseRun*>& peers = {});
 
 // Sweep rules over the runs of its members (one SweepRun per method present).
 std::vector<SweepRun> judge_sweep(const cases::Sweep& s, const std::vector<const CaseRun*>& runs,
