@@ -33,14 +33,19 @@ find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 include(GoogleTest)
+# The commit every output records (granval::git_commit(), granval/version.hpp): regenerated at
+# each build, not at configure time, so an incremental build never reports a stale commit.
 find_package(Git QUIET)
-set(GRANVAL_GIT_COMMIT "unknown")
-if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE GRANVAL_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
-target_compile_definitions(granval_options INTERFACE GRANVAL_VERSION="${PROJECT_VERSION}"
-                           GRANVAL_GIT_COMMIT="${GRANVAL_GIT_COMMIT}")
+set(commit_cpp ${PROJECT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(granval_git_commit_file ALL
+                  COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE} -DSRC=${PROJECT_SOURCE_DIR}
+                          -DOUT=${commit_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+                  BYPRODUCTS ${commit_cpp} COMMENT "granval: recording the git commit")
+add_library(granval_version STATIC ${commit_cpp})
+add_dependencies(granval_version granval_git_commit_file)
+target_include_directories(granval_version PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(granval_options INTERFACE GRANVAL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(granval_options INTERFACE granval_version)
 enable_testing()
 
 # granval_module(NAME dir/ LIBS ...): a module's library from DIR/src/*.cpp (public headers in

@@ -28,6 +28,7 @@
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/steady_state.hpp"
 #include "granval/sim/thermal_wall.hpp"
+#include "granval/version.hpp"
 
 namespace granval::sim {
 namespace detail {
@@ -613,7 +614,7 @@ class Engine {
   void fill_meta(RunMeta& m, bool stopped) const {
     m.case_name = c_.name;
     m.method = "dsmc";
-    m.version = std::string(GRANVAL_VERSION) + " " + GRANVAL_GIT_COMMIT;
+    m.version = std::string(GRANVAL_VERSION) + " " + granval::git_commit();
     m.seed = opt_.seed;
     m.d = d_;
     m.alpha = g_.alpha;

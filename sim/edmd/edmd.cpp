@@ -17,6 +17,7 @@
 #include "granval/sim/geometry.hpp"
 #include "granval/sim/progress.hpp"
 #include "granval/sim/steady_state.hpp"
+#include "granval/version.hpp"
 
 namespace granval::sim {
 namespace {
@@ -242,7 +243,7 @@ class Runner {
     const cases::Physics& ph = c_.physics;
     m.case_name = c_.name;
     m.method = "edmd";
-    m.version = std::string(GRANVAL_VERSION) + " (" + GRANVAL_GIT_COMMIT + ")";
+    m.version = std::string(GRANVAL_VERSION) + " (" + granval::git_commit() + ")";
     m.seed = opt_.seed;
     m.d = ph.d;
     m.alpha = ph.alpha;

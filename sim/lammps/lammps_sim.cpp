@@ -28,6 +28,7 @@
 #include "granval/sim/progress.hpp"
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/steady_state.hpp"
+#include "granval/version.hpp"
 #include "input.h"
 #include "lammps.h"
 #include "lammps_internal.hpp"
@@ -582,7 +583,7 @@ class Runner {
   void fill_meta(RunMeta& m, bool stopped) const {
     m.case_name = c_.name;
     m.method = "lammps";
-    m.version = std::string(GRANVAL_VERSION) + " (" + GRANVAL_GIT_COMMIT + "), LAMMPS " +
+    m.version = std::string(GRANVAL_VERSION) + " (" + granval::git_commit() + "), LAMMPS " +
                 std::to_string(Lm_->num_ver);
     m.seed = opt_.seed;
     m.d = c_.physics.d;
