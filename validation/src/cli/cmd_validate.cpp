@@ -23,6 +23,7 @@
 #include "granval/sim/simulator.hpp"
 #include "granval/validation/measure.hpp"
 #include "granval/validation/report.hpp"
+#include "granval/version.hpp"
 
 namespace granval::cli {
 namespace {
@@ -73,7 +74,7 @@ std::string now_utc() {
 }
 
 std::string commit() {
-  return GRANVAL_GIT_COMMIT;
+  return granval::git_commit();
 }
 
 struct Selection {
@@ -82,7 +83,9 @@ struct Selection {
 };
 
 // Cases and sweeps of the preset (or --cases), at the preset's resolution, one run per method.
-Selection select(const Options& o, const std::string& lib, const cases::Preset& preset) {
+// With --method, `peers` also selects the runs its cross-check rules compare with.
+Selection select(const Options& o, const std::string& lib, const cases::Preset& preset,
+                 bool peers) {
   const std::vector<std::string> built = sim::simulator_names();
   if (!o.method.empty()) {
     const auto& known = cases::method_names();
@@ -121,14 +124,12 @@ Selection select(const Options& o, const std::string& lib, const cases::Preset& 
   }
   for (const auto& c0 : to_run) {
     const cases::Case c = cases::apply_preset(c0, preset);
-    // With --method, the other methods this case's cross-check rules compare with are run
-    // (or reused) too, except by a fixture (--simulate-only), which stores its own run only.
-    std::set<std::string> refs;
+    std::set<std::string> refs;  // methods the --method run's cross-check rules compare with
     for (const auto& r : c.rules)
-      if (std::find(r.methods.begin(), r.methods.end(), o.method) != r.methods.end())
+      if (peers && std::find(r.methods.begin(), r.methods.end(), o.method) != r.methods.end())
         refs.insert(r.reference);
     for (const auto& m : c.methods) {
-      if (!o.method.empty() && m != o.method && (o.simulate_only || !refs.count(m))) continue;
+      if (!o.method.empty() && m != o.method && !refs.count(m)) continue;
       gv::CaseRun r;
       r.c = c;
       r.method = m;
@@ -294,7 +295,8 @@ Command add_validate(CLI::App& app) {
           rep.theory = gv::theory_checks();
         Selection sel;
         if (!o->theory_only) {
-          sel = select(*o, lib, preset);
+          // A fixture (--simulate-only) stores its own run only; judging needs the peers.
+          sel = select(*o, lib, preset, !o->simulate_only);
           run_all(sel.runs, *o, runs_dir, !o->simulate_only);
         }
         if (o->simulate_only) {
@@ -373,7 +375,7 @@ Command add_baseline(CLI::App& app) {
             o->baselines.empty()
                 ? (fs::path(lib).parent_path() / "validation" / "baselines").string()
                 : o->baselines;
-        Selection sel = select(*o, lib, preset);
+        Selection sel = select(*o, lib, preset, false);  // baselines need no cross-checks
         run_all(sel.runs, *o, runs_dir, true);
         const std::string cmd = command_line("baseline update", *o);
         int written = 0, failed = 0;
