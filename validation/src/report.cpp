@@ -439,7 +439,11 @@ std::vector<SweepRun> judge_sweep(const cases::Sweep& s, const std::vector<const
   std::map<std::string, std::vector<const CaseRun*>> by_method;
   for (const CaseRun* r : runs) by_method[r->method].push_back(r);
   std::vector<SweepRun> out;
+  const std::size_t n_members = s.members.empty() ? s.grid_cases.size() : s.members.size();
   for (const auto& [method, rs] : by_method) {
+    // A sweep is judged for the methods that ran all its members, not for a method that ran
+    // one of them as a cross-check (system_E with edmd in the ci preset).
+    if (rs.size() < n_members) continue;
     SweepRun sr;
     sr.sweep = s.name;
     sr.method = method;

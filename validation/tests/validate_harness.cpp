@@ -325,6 +325,14 @@ TEST(Sweep, TransitionLocatedAndComparedWithGradALTu) {
   for (auto& r : runs) r.measured->eta.value = 1.0;
   out = gv::judge_sweep(s, ptr);
   EXPECT_EQ(out[0].verdicts[1].outcome, gv::Outcome::fail) << out[0].verdicts[1].message;
+  // A method that ran one member only (a cross-check) is not judged on the sweep.
+  s.members = {"m0", "m1", "m2"};
+  gv::CaseRun md = runs[1];
+  md.method = "edmd";
+  ptr.push_back(&md);
+  out = gv::judge_sweep(s, ptr);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].method, "dsmc");
 }
 
 TEST(Harness, ResultsH5ReadableByH5py) {

@@ -86,7 +86,7 @@ std::vector<Verdict> judge_run(const CaseRun& run, const std::optional<nlohmann:
                                const std::string& preset, const std::string& only = "",
                                const std::vector<const CaseRun*>& peers = {});
 
-// Sweep rules over the runs of its members (one SweepRun per method present).
+// Sweep rules over the runs of its members: one SweepRun per method that ran every member.
 std::vector<SweepRun> judge_sweep(const cases::Sweep& s, const std::vector<const CaseRun*>& runs,
                                   const std::string& only = "");
 
