@@ -25,6 +25,7 @@
 #include "granval/sim/geometry.hpp"
 #include "granval/sim/progress.hpp"
 #include "granval/sim/rng.hpp"
+#include "granval/sim/run_phase.hpp"
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/steady_state.hpp"
 #include "granval/sim/thermal_wall.hpp"
@@ -34,18 +35,11 @@ namespace granval::sim {
 namespace detail {
 namespace {
 
-constexpr int kSubBlocks = 8;         // sub-blocks per steady-state test block
 constexpr int kMinPerCell = 8;        // fewer simulated particles per cell: cells widened
 constexpr int kHistPerCell = 64;      // fine density histogram bins per cell (re-binning)
 constexpr int kLutPerCell = 8;        // cell lookup table: bins per cell, at least
 constexpr int kLutMaxBins = 1 << 22;  // … and bins in all, at most
 constexpr const char* kCheckpointKind = "dsmc/1";
-
-enum Phase : int { kWarmup = 0, kTest = 1, kSampling = 2, kDone = 3 };
-
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
 
 }  // namespace
 
@@ -112,7 +106,8 @@ class Engine {
             phase_ = kSampling;
             warmup_time_ = t_;
             steady_text_ =
-                "not applicable (walls = false: homogeneous cooling); sampling from t = " + fmt(t_);
+                "not applicable (walls = false: homogeneous cooling); sampling from t = " +
+                format_g(t_);
           }
           continue;
         }
@@ -120,10 +115,10 @@ class Engine {
         run_segment(std::min(c_.sampling.block_time, c_.sampling.warmup_min - t_), nullptr, 0);
       } else if (phase_ == kTest) {
         if (t_ >= c_.sampling.warmup_max)
-          throw std::runtime_error("dsmc: case " + c_.name + ": no steady state by t = " + fmt(t_) +
-                                   " (sampling.warmup_max = " + fmt(c_.sampling.warmup_max) +
-                                   ") after " + std::to_string(tests_) +
-                                   " test blocks; last test: " + last_verdict_);
+          throw std::runtime_error(
+              "dsmc: case " + c_.name + ": no steady state by t = " + format_g(t_) +
+              " (sampling.warmup_max = " + format_g(c_.sampling.warmup_max) + ") after " +
+              std::to_string(tests_) + " test blocks; last test: " + last_verdict_);
         LayerProfiles sub;
         sub.resize(kSubBlocks, layers_);
         std::vector<double> diss(kSubBlocks);
@@ -140,8 +135,8 @@ class Engine {
           if (v.steady) {
             phase_ = kSampling;
             warmup_time_ = t_;
-            steady_text_ = "steady at t = " + fmt(t_) + " after " + std::to_string(tests_) +
-                           " test blocks of " + fmt(c_.sampling.block_time) + ": " + v.text;
+            steady_text_ = "steady at t = " + format_g(t_) + " after " + std::to_string(tests_) +
+                           " test blocks of " + format_g(c_.sampling.block_time) + ": " + v.text;
           }
         }
         prev_ = tb;
@@ -201,27 +196,22 @@ class Engine {
   double dt() const { return dt_; }
 
  private:
-  static std::string fmt(double x) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", x);
-    return b;
-  }
-
   void validate() const {
     const auto bad = [&](const std::string& what) {
       throw std::invalid_argument("dsmc: case " + c_.name + ": " + what);
     };
     if (d_ != 2 && d_ != 3) bad("physics.d = " + std::to_string(d_) + ", expected 2 or 3");
     if (!(c_.physics.alpha > 0 && c_.physics.alpha <= 1))
-      bad("physics.alpha = " + fmt(c_.physics.alpha) + ", expected 0 < alpha <= 1");
-    if (!(c_.physics.h > 0)) bad("physics.h = " + fmt(c_.physics.h) + ", expected h > 0");
+      bad("physics.alpha = " + format_g(c_.physics.alpha) + ", expected 0 < alpha <= 1");
+    if (!(c_.physics.h > 0)) bad("physics.h = " + format_g(c_.physics.h) + ", expected h > 0");
     if (!(c_.physics.T_ratio > 0)) bad("physics.T_ratio must be > 0");
     if (layers_ < 1) bad("sampling.layers must be >= 1");
     if (c_.sampling.blocks < 1) bad("sampling.blocks must be >= 1");
     if (!(c_.sampling.block_time > 0)) bad("sampling.block_time must be > 0");
     if (!(c_.dsmc.cells_per_mfp > 0)) bad("dsmc.cells_per_mfp must be > 0");
     if (!(c_.dsmc.dt_per_tcoll > 0 && c_.dsmc.dt_per_tcoll <= 1))
-      bad("dsmc.dt_per_tcoll = " + fmt(c_.dsmc.dt_per_tcoll) + ", expected 0 < dt_per_tcoll <= 1");
+      bad("dsmc.dt_per_tcoll = " + format_g(c_.dsmc.dt_per_tcoll) +
+          ", expected 0 < dt_per_tcoll <= 1");
     if (N_ < 10LL * layers_ || N_ < 2LL * kMinPerCell)
       bad("dsmc.N = " + std::to_string(N_) + " too small for " + std::to_string(layers_) +
           " layers (need >= 10 per layer)");
@@ -313,7 +303,7 @@ class Engine {
     lut_bins_ = std::max(lut_bins_, kLutPerCell * M_);
     if (2.0 * g_.h / wmin > kLutMaxBins)
       throw std::runtime_error("dsmc: case " + c_.name + ": a collision cell narrower than " +
-                               fmt(2.0 * g_.h / kLutMaxBins) + " (density spike?)");
+                               format_g(2.0 * g_.h / kLutMaxBins) + " (density spike?)");
     lut_.assign(lut_bins_, 0);
     lut_next_.assign(lut_bins_, 0.0);
     lut_scale_ = lut_bins_ / g_.h;
@@ -641,14 +631,16 @@ class Engine {
   }
 
   std::string fingerprint() const {
-    return c_.name + " d=" + std::to_string(d_) + " alpha=" + fmt(g_.alpha) + " h=" + fmt(g_.h) +
-           " T_ratio=" + fmt(c_.physics.T_ratio) + " dU=" + fmt(c_.physics.dU) +
-           " walls=" + std::to_string(g_.walls) + " N=" + std::to_string(N_) +
-           " layers=" + std::to_string(layers_) + " blocks=" + std::to_string(c_.sampling.blocks) +
-           " block_time=" + fmt(c_.sampling.block_time) + " seed=" + std::to_string(opt_.seed) +
-           " cells_per_mfp=" + fmt(c_.dsmc.cells_per_mfp) +
-           " dt_per_tcoll=" + fmt(c_.dsmc.dt_per_tcoll) +
-           " sample_interval=" + fmt(c_.sampling.sample_interval);
+    return c_.name + " d=" + std::to_string(d_) + " alpha=" + format_g(g_.alpha) +
+           " h=" + format_g(g_.h) + " T_ratio=" + format_g(c_.physics.T_ratio) +
+           " dU=" + format_g(c_.physics.dU) + " walls=" + std::to_string(g_.walls) +
+           " N=" + std::to_string(N_) + " layers=" + std::to_string(layers_) +
+           " blocks=" + std::to_string(c_.sampling.blocks) +
+           " block_time=" + format_g(c_.sampling.block_time) +
+           " seed=" + std::to_string(opt_.seed) +
+           " cells_per_mfp=" + format_g(c_.dsmc.cells_per_mfp) +
+           " dt_per_tcoll=" + format_g(c_.dsmc.dt_per_tcoll) +
+           " sample_interval=" + format_g(c_.sampling.sample_interval);
   }
 
   // The whole state at a block boundary (sampler accumulators and tallies are empty there but

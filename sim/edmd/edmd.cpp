@@ -16,6 +16,7 @@
 #include "granval/sim/checkpoint.hpp"
 #include "granval/sim/geometry.hpp"
 #include "granval/sim/progress.hpp"
+#include "granval/sim/run_phase.hpp"
 #include "granval/sim/steady_state.hpp"
 #include "granval/version.hpp"
 
@@ -28,26 +29,7 @@ constexpr double kDefaultSampleInterval = 0.1;
 // Default TC time (internal units) when edmd.tc_model is on and edmd.t_c = 0: 10⁻⁴ mean
 // free times, small enough not to touch the dilute dynamics (Luding & McNamara 1998).
 constexpr double kDefaultTc = 1e-4;
-constexpr int kSubBlocks = 8;  // sub-blocks per steady-state test block (as the DSMC)
 constexpr const char* kCheckpointKind = "edmd/1";
-
-enum Phase : int { kWarmup = 0, kTest = 1, kSampling = 2, kDone = 3 };
-
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
-
-std::string fmt(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
-WallFlux flux_of(const WallTally& t, double area, double duration) {
-  const double s = 1.0 / (area * duration);
-  return {t.momentum_in.x * s, t.momentum_in.y * s, t.energy_in * s,
-          static_cast<double>(t.hits) * s};
-}
 
 class Runner {
  public:
@@ -111,7 +93,7 @@ class Runner {
             warmup_time_ = sys_->time();
             steady_text_ =
                 "not applicable (walls = false: homogeneous cooling); sampling from t = " +
-                fmt(warmup_time_);
+                format_g(warmup_time_);
           }
           continue;
         }
@@ -122,8 +104,8 @@ class Runner {
       } else if (phase_ == kTest) {
         if (sys_->time() >= sm.warmup_max)
           throw std::runtime_error(
-              "edmd: case " + c_.name + ": no steady state by t = " + fmt(sys_->time()) +
-              " (sampling.warmup_max = " + fmt(sm.warmup_max) + ") after " +
+              "edmd: case " + c_.name + ": no steady state by t = " + format_g(sys_->time()) +
+              " (sampling.warmup_max = " + format_g(sm.warmup_max) + ") after " +
               std::to_string(tests_) + " test blocks; last test: " + last_verdict_);
         LayerProfiles sub;
         sub.resize(kSubBlocks, L_);
@@ -137,9 +119,9 @@ class Runner {
           if (v.steady) {
             phase_ = kSampling;
             warmup_time_ = sys_->time();
-            steady_text_ = "steady at t = " + fmt(warmup_time_) + " after " +
-                           std::to_string(tests_) + " test blocks of " + fmt(sm.block_time) + ": " +
-                           v.text;
+            steady_text_ = "steady at t = " + format_g(warmup_time_) + " after " +
+                           std::to_string(tests_) + " test blocks of " + format_g(sm.block_time) +
+                           ": " + v.text;
           }
         }
         prev_ = tb;
@@ -184,14 +166,14 @@ class Runner {
     const cases::Physics& ph = c_.physics;
     if (ph.d != 2 && ph.d != 3) bad("physics.d = " + std::to_string(ph.d) + ", expected 2 or 3");
     if (!(ph.alpha > 0 && ph.alpha <= 1))
-      bad("physics.alpha = " + fmt(ph.alpha) + ", expected 0 < alpha <= 1");
-    if (!(ph.h > 0)) bad("physics.h = " + fmt(ph.h) + ", expected h > 0");
-    if (!(ph.T_ratio > 0)) bad("physics.T_ratio = " + fmt(ph.T_ratio) + ", expected > 0");
+      bad("physics.alpha = " + format_g(ph.alpha) + ", expected 0 < alpha <= 1");
+    if (!(ph.h > 0)) bad("physics.h = " + format_g(ph.h) + ", expected h > 0");
+    if (!(ph.T_ratio > 0)) bad("physics.T_ratio = " + format_g(ph.T_ratio) + ", expected > 0");
     if (!(ph.solid_fraction > 0 && ph.solid_fraction < 0.3))
-      bad("physics.solid_fraction = " + fmt(ph.solid_fraction) +
+      bad("physics.solid_fraction = " + format_g(ph.solid_fraction) +
           ", expected 0 < solid_fraction < 0.3 (random insertion)");
-    if (!(c_.edmd.aspect > 0)) bad("edmd.aspect = " + fmt(c_.edmd.aspect) + ", expected > 0");
-    if (c_.edmd.t_c < 0) bad("edmd.t_c = " + fmt(c_.edmd.t_c) + ", expected >= 0");
+    if (!(c_.edmd.aspect > 0)) bad("edmd.aspect = " + format_g(c_.edmd.aspect) + ", expected > 0");
+    if (c_.edmd.t_c < 0) bad("edmd.t_c = " + format_g(c_.edmd.t_c) + ", expected >= 0");
     if (L_ < 1) bad("sampling.layers must be >= 1");
     if (c_.sampling.blocks < 1) bad("sampling.blocks must be >= 1");
     if (!(c_.sampling.block_time > 0)) bad("sampling.block_time must be > 0");
@@ -234,8 +216,8 @@ class Runner {
     sys_->set_sampler(nullptr);
     const double duration = sys_->time() - t0;
     sampler_->end_block(duration, b, out);
-    out.wall_lo[b] = flux_of(sys_->tally_lo(), area_, duration);
-    out.wall_hi[b] = flux_of(sys_->tally_hi(), area_, duration);
+    out.wall_lo[b] = wall_flux(sys_->tally_lo(), area_, duration);
+    out.wall_hi[b] = wall_flux(sys_->tally_hi(), area_, duration);
     return (sys_->counters().energy_lost - e0) / (area_ * duration);
   }
 
@@ -262,7 +244,7 @@ class Runner {
     const EdmdCounters& k = sys_->counters();
     m.steady_state = steady_text_;
     if (cfg_.tc_model)
-      m.steady_state += "; TC model t_c = " + fmt(cfg_.t_c) + ": " +
+      m.steady_state += "; TC model t_c = " + format_g(cfg_.t_c) + ": " +
                         std::to_string(k.tc_activations) + " activations";
     if (stopped)
       m.steady_state += "; stopped after " + std::to_string(blocks_done_) +
@@ -277,15 +259,15 @@ class Runner {
 
   std::string fingerprint() const {
     const cases::Physics& ph = c_.physics;
-    return "edmd case=" + c_.name + " d=" + std::to_string(ph.d) + " alpha=" + fmt(ph.alpha) +
-           " T_ratio=" + fmt(ph.T_ratio) + " dU=" + fmt(ph.dU) + " U_mean=" + fmt(ph.U_mean) +
-           " h=" + fmt(ph.h) + " walls=" + std::to_string(ph.walls) +
-           " phi=" + fmt(ph.solid_fraction) + " N=" + std::to_string(N_) +
-           " aspect=" + fmt(c_.edmd.aspect) + " tc=" + std::to_string(c_.edmd.tc_model) + "/" +
-           fmt(cfg_.t_c) + " layers=" + std::to_string(L_) +
-           " blocks=" + std::to_string(c_.sampling.blocks) +
-           " block_time=" + fmt(c_.sampling.block_time) + " dt=" + fmt(dt_) +
-           " seed=" + std::to_string(opt_.seed) + " occ=" + fmt(cfg_.cell_occupancy);
+    return "edmd case=" + c_.name + " d=" + std::to_string(ph.d) + " alpha=" + format_g(ph.alpha) +
+           " T_ratio=" + format_g(ph.T_ratio) + " dU=" + format_g(ph.dU) +
+           " U_mean=" + format_g(ph.U_mean) + " h=" + format_g(ph.h) +
+           " walls=" + std::to_string(ph.walls) + " phi=" + format_g(ph.solid_fraction) +
+           " N=" + std::to_string(N_) + " aspect=" + format_g(c_.edmd.aspect) +
+           " tc=" + std::to_string(c_.edmd.tc_model) + "/" + format_g(cfg_.t_c) +
+           " layers=" + std::to_string(L_) + " blocks=" + std::to_string(c_.sampling.blocks) +
+           " block_time=" + format_g(c_.sampling.block_time) + " dt=" + format_g(dt_) +
+           " seed=" + std::to_string(opt_.seed) + " occ=" + format_g(cfg_.cell_occupancy);
   }
 
   // The whole state at a block boundary, right after resync().

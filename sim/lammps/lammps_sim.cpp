@@ -26,6 +26,7 @@
 #include "granval/sim/geometry.hpp"
 #include "granval/sim/lammps.hpp"
 #include "granval/sim/progress.hpp"
+#include "granval/sim/run_phase.hpp"
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/steady_state.hpp"
 #include "granval/version.hpp"
@@ -142,26 +143,7 @@ void add_virial(LayerSampler& s, double y, const double W[6], const Vec3& J, dou
   s.add_collisional(y, {0.0, 0.0, 1.0}, {0.0, 0.0, W[2] * w}, J.z * w);
 }
 
-constexpr int kSubBlocks = 8;  // sub-blocks per steady-state test block (as DSMC and EDMD)
 constexpr const char* kCheckpointKind = "lammps/1";
-
-enum Phase : int { kWarmup = 0, kTest = 1, kSampling = 2, kDone = 3 };
-
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
-
-std::string short_num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
-WallFlux flux_of(const WallTally& t, double area, double duration) {
-  const double s = 1.0 / (area * duration);
-  return {t.momentum_in.x * s, t.momentum_in.y * s, t.energy_in * s,
-          static_cast<double>(t.hits) * s};
-}
 
 // One run of a Case: warm-up, steady-state test blocks (steady_state.hpp), sampling blocks,
 // checkpoints at segment boundaries (checkpoint.hpp) — the same phases as DSMC and EDMD. The
@@ -202,9 +184,9 @@ class Runner {
     n_warm_ = s_n_ * static_cast<std::int64_t>(std::ceil(
                          c.sampling.warmup_min / (static_cast<double>(s_n_) * dt_) - 1e-9));
     if (s_k_ > n_sub_)
-      bad("sampling.sample_interval = " + short_num(c.sampling.sample_interval) +
+      bad("sampling.sample_interval = " + format_g(c.sampling.sample_interval) +
           " is longer than a steady-state sub-block (block_time/8 = " +
-          short_num(static_cast<double>(n_sub_) * dt_) + ")");
+          format_g(static_cast<double>(n_sub_) * dt_) + ")");
     // A contact lasts t_c, so an atom collides at rate r if it is in contact a fraction r t_c
     // of the time; counting each contacting atom once per census, every s_n dt, counts
     // N r t_c / (s_n dt) atoms per census, which is N r/2 (pair collisions per unit time)
@@ -240,7 +222,7 @@ class Runner {
             warmup_time_ = time();
             steady_text_ =
                 "not applicable (walls = false: homogeneous cooling); sampling from t = " +
-                short_num(warmup_time_);
+                format_g(warmup_time_);
           }
           continue;
         }
@@ -248,8 +230,8 @@ class Runner {
       } else if (phase_ == kTest) {
         if (time() >= sm.warmup_max)
           throw std::runtime_error(
-              "lammps: case " + c_.name + ": no steady state by t = " + short_num(time()) +
-              " (sampling.warmup_max = " + short_num(sm.warmup_max) + ") after " +
+              "lammps: case " + c_.name + ": no steady state by t = " + format_g(time()) +
+              " (sampling.warmup_max = " + format_g(sm.warmup_max) + ") after " +
               std::to_string(tests_) + " test blocks; last test: " + last_verdict_);
         LayerProfiles sub;
         sub.resize(kSubBlocks, layers_);
@@ -263,10 +245,9 @@ class Runner {
           if (v.steady) {
             phase_ = kSampling;
             warmup_time_ = time();
-            steady_text_ = "steady at t = " + short_num(warmup_time_) + " after " +
+            steady_text_ = "steady at t = " + format_g(warmup_time_) + " after " +
                            std::to_string(tests_) + " test blocks of " +
-                           short_num(static_cast<double>(kSubBlocks * n_sub_) * dt_) + ": " +
-                           v.text;
+                           format_g(static_cast<double>(kSubBlocks * n_sub_) * dt_) + ": " + v.text;
           }
         }
         prev_ = tb;
@@ -312,7 +293,7 @@ class Runner {
       bad("lammps.N = " + std::to_string(N_) + ", expected at least 2 per layer");
     if (N_ > (1LL << 31) - 1) bad("lammps.N = " + std::to_string(N_) + " exceeds 2^31 - 1");
     if (!(c_.lammps.steps_per_contact >= 4.0))
-      bad("lammps.steps_per_contact = " + short_num(c_.lammps.steps_per_contact) +
+      bad("lammps.steps_per_contact = " + format_g(c_.lammps.steps_per_contact) +
           ", expected >= 4");
     if (layers_ < 1) bad("sampling.layers must be >= 1");
     if (c_.sampling.blocks < 1) bad("sampling.blocks must be >= 1");
@@ -485,8 +466,8 @@ class Runner {
       sampler_->end_block(duration, b, *out);
       for (int k = 0; k < layers_; ++k) out->at(Field::coll_rate, b, k) *= census_weight_;
       if (wall_) {
-        out->wall_lo[b] = flux_of(wall_->tally_lo(), area_, duration);
-        out->wall_hi[b] = flux_of(wall_->tally_hi(), area_, duration);
+        out->wall_lo[b] = wall_flux(wall_->tally_lo(), area_, duration);
+        out->wall_hi[b] = wall_flux(wall_->tally_hi(), area_, duration);
       }
     }
     return (e_in - (kinetic_energy() - e0)) / (area_ * duration);
@@ -540,9 +521,9 @@ class Runner {
   std::string fingerprint() const {
     const cases::Physics& ph = c_.physics;
     return "lammps case=" + c_.name + " d=" + std::to_string(ph.d) +
-           " alpha=" + short_num(ph.alpha) + " T_ratio=" + short_num(ph.T_ratio) +
-           " dU=" + short_num(ph.dU) + " U_mean=" + short_num(ph.U_mean) + " h=" + short_num(ph.h) +
-           " walls=" + std::to_string(ph.walls) + " phi=" + short_num(ph.solid_fraction) +
+           " alpha=" + format_g(ph.alpha) + " T_ratio=" + format_g(ph.T_ratio) +
+           " dU=" + format_g(ph.dU) + " U_mean=" + format_g(ph.U_mean) + " h=" + format_g(ph.h) +
+           " walls=" + std::to_string(ph.walls) + " phi=" + format_g(ph.solid_fraction) +
            " N=" + std::to_string(N_) + " t_c=" + num(t_c_) + " dt=" + num(dt_) +
            " layers=" + std::to_string(layers_) + " blocks=" + std::to_string(c_.sampling.blocks) +
            " n_block=" + std::to_string(n_block_) + " n_sub=" + std::to_string(n_sub_) +
