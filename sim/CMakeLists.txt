@@ -4,7 +4,8 @@ add_library(granval_sim_core STATIC)
 file(GLOB core_srcs CONFIGURE_DEPENDS core/*.cpp)
 target_sources(granval_sim_core PRIVATE ${core_srcs})
 target_include_directories(granval_sim_core PUBLIC include ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(granval_sim_core PUBLIC granval_cases ${HDF5_C_LIBRARIES} PRIVATE granval_options)
+target_link_libraries(granval_sim_core PUBLIC granval_cases granval_theory ${HDF5_C_LIBRARIES}
+                      PRIVATE granval_options)
 target_compile_definitions(granval_sim_core PUBLIC ${HDF5_C_DEFINITIONS})
 
 # Test support (sim/testing/): case builders and block statistics shared by the sim tests and

@@ -275,8 +275,9 @@ std::string read_text(const std::string& path, const char* what) {
 
 const std::vector<std::string> kPhysicsKeys = {"d",      "alpha", "T_ratio", "dU",
                                                "U_mean", "h",     "walls",   "solid_fraction"};
-const std::vector<std::string> kSamplingKeys = {"layers",     "blocks",     "warmup_min",
-                                                "warmup_max", "block_time", "sample_interval"};
+const std::vector<std::string> kSamplingKeys = {"layers",     "blocks",          "warmup_min",
+                                                "warmup_max", "block_time",      "sample_interval",
+                                                "start"};
 const std::vector<std::string> kDsmcKeys = {"N", "cells_per_mfp", "dt_per_tcoll"};
 const std::vector<std::string> kEdmdKeys = {"N", "aspect", "tc_model", "t_c"};
 const std::vector<std::string> kLammpsKeys = {"N", "contact_time", "steps_per_contact"};
@@ -317,6 +318,14 @@ void read_case_body(Reader& r, const toml::table& root, const std::string& p, Ca
     r.read(*t, sub("sampling"), "warmup_max", s.warmup_max);
     r.read(*t, sub("sampling"), "block_time", s.block_time);
     r.read(*t, sub("sampling"), "sample_interval", s.sample_interval);
+    if (r.get(*t, sub("sampling"), "start")) {
+      std::string start;
+      r.read(*t, sub("sampling"), "start", start);
+      if (start != "theory" && start != "linear")
+        r.fail(r.line_of(sub("sampling.start")),
+               sub("sampling.start") + " = \"" + start + "\", expected one of: theory, linear");
+      s.start = start == "theory" ? Sampling::Start::theory : Sampling::Start::linear;
+    }
   }
   if (auto t = r.table(root, p, "dsmc")) {
     r.check_keys(*t, sub("dsmc"), kDsmcKeys);
@@ -460,10 +469,45 @@ void check(const Case& c, const Checker& k) {
 
 }  // namespace detail
 
+namespace {
+
+// One "a.b.key=value" of load_case's settings, applied to the parsed file.
+void apply_setting(toml::table& root, const std::string& setting, const std::string& file) {
+  const std::size_t eq = setting.find('=');
+  const std::string key = eq == std::string::npos ? "" : setting.substr(0, eq);
+  const auto bad = [&](const std::string& why) {
+    throw CaseError(file + ": setting '" + setting + "': " + why);
+  };
+  if (key.empty() || key.find_first_of(" \t\"'[]") != std::string::npos)
+    bad("expected table.key=value, e.g. dsmc.dt_per_tcoll=0.1 or sampling.start=\"linear\"");
+  toml::table value;
+  try {
+    value = toml::parse("v = " + setting.substr(eq + 1), std::string_view("--set"));
+  } catch (const toml::parse_error& e) {
+    bad("the value is not TOML (" + std::string(e.description()) +
+        "); strings need quotes: key=\"text\"");
+  }
+  toml::table* t = &root;
+  std::size_t from = 0;
+  for (std::size_t dot; (dot = key.find('.', from)) != std::string::npos; from = dot + 1) {
+    const std::string part = key.substr(from, dot - from);
+    toml::node* n = t->get(part);
+    if (!n) n = &t->insert_or_assign(part, toml::table{}).first->second;
+    if (!n->is_table()) bad(key.substr(0, dot) + " is not a table in the case");
+    t = n->as_table();
+  }
+  // A copied node has no source region, so a setting's key has no line of the file (line 0).
+  t->erase(key.substr(from));
+  t->insert(key.substr(from), *value.get("v"));
+}
+
+}  // namespace
+
 Case parse_case(const std::string& toml_text, const std::string& source_name,
-                const std::string& library) {
+                const std::string& library, const std::vector<std::string>& settings) {
   detail::Reader r{source_name, {}};
-  const toml::table root = detail::parse_toml(toml_text, source_name);
+  toml::table root = detail::parse_toml(toml_text, source_name);
+  for (const std::string& s : settings) apply_setting(root, s, source_name);
   // An empty file (or /dev/null copied to a name) is no case: it would run the defaults.
   if (root.empty())
     throw CaseError(source_name +
@@ -481,10 +525,11 @@ Case parse_case(const std::string& toml_text, const std::string& source_name,
   return c;
 }
 
-Case load_case(const std::string& path) {
+Case load_case(const std::string& path, const std::vector<std::string>& settings) {
   // The case library is the directory of the case file (its rule sets are in rules/ there).
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  return parse_case(detail::read_text(path, "case file"), path, dir.empty() ? "." : dir.string());
+  return parse_case(detail::read_text(path, "case file"), path, dir.empty() ? "." : dir.string(),
+                    settings);
 }
 
 void check_case(const Case& c) {

@@ -471,3 +471,32 @@ TEST(CaseLoader, OnlyARegularNonEmptyFileIsACase) {
   EXPECT_EQ(err(empty), empty + ": empty case file (no keys), expected at least a [physics] table");
   std::filesystem::remove_all(dir);
 }
+
+// load_case's settings (granval run --set, granval tradeoff): replace a key, add one, add a
+// table; bad settings and out-of-range values are CaseErrors naming the setting or the key.
+TEST(CaseLoader, SettingsReplaceAndAddKeys) {
+  const std::string A = kDir + "/system_A.toml";
+  const gc::Case c = gc::load_case(
+      A, {"dsmc.dt_per_tcoll=0.1", "sampling.start=\"linear\"", "physics.h=20", "edmd.N=1234"});
+  EXPECT_EQ(c.dsmc.dt_per_tcoll, 0.1);
+  EXPECT_EQ(c.sampling.start, gc::Sampling::Start::linear);
+  EXPECT_EQ(c.physics.h, 20.0);
+  EXPECT_EQ(c.edmd.N, 1234);
+  EXPECT_EQ(gc::load_case(A).sampling.start, gc::Sampling::Start::theory);
+  const auto message = [&](const std::string& s) {
+    try {
+      gc::load_case(A, {s});
+    } catch (const gc::CaseError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("sampling.start=linear").find("strings need quotes"), std::string::npos);
+  EXPECT_NE(message("dsmc.dt=0.1").find("unknown key dsmc.dt"), std::string::npos);
+  EXPECT_NE(message("physics.alpha.x=1").find("physics.alpha is not a table"), std::string::npos);
+  EXPECT_NE(message("=1").find("expected table.key=value"), std::string::npos);
+  // A range error of a setting names the key and value (and the line of its table).
+  const std::string range = message("physics.alpha=1.5");
+  EXPECT_NE(range.find(": physics.alpha = 1.5, expected 0 < alpha <= 1"), std::string::npos)
+      << range;
+}

@@ -88,6 +88,7 @@ void write_file(const std::string& path, const LayerProfiles& p) {
   h5::write_attr(g, "block_time", m.block_time);
   h5::write_attr_str(g, "steady_state", m.steady_state);
   h5::write_attr_str(g, "stop", m.stop);
+  h5::write_attr_str(g, "start", m.start);
   h5::write_attr<int>(g, "n_layers", p.n_layers);
   h5::write_attr<int>(g, "n_blocks", p.n_blocks);
 
@@ -163,6 +164,7 @@ LayerProfiles read_profiles(const std::string& path) {
   m.block_time = h5::read_attr<double>(g, "block_time", path);
   m.steady_state = h5::read_attr_str(g, "steady_state", path);
   m.stop = H5Aexists(g, "stop") > 0 ? h5::read_attr_str(g, "stop", path) : "";
+  m.start = H5Aexists(g, "start") > 0 ? h5::read_attr_str(g, "start", path) : "";
   const int layers = h5::read_attr<int>(g, "n_layers", path);
   const int blocks = h5::read_attr<int>(g, "n_blocks", path);
   // The counts are checked against the file's datasets before anything is sized by them (a

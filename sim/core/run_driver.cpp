@@ -248,6 +248,7 @@ class Driver {
            " block_time=" + format_g(sm.block_time) +
            (opt_.check ? " max_blocks=" + std::to_string(capacity_) : std::string()) +
            " sample_interval=" + format_g(sm.sample_interval) +
+           (sm.start == cases::Sampling::Start::linear ? " start=linear" : " start=theory") +
            " seed=" + std::to_string(opt_.seed) + " " + m_.fingerprint();
   }
 
@@ -333,6 +334,7 @@ class Driver {
     m.warmup_time = warmup_time_;
     m.block_time = block_duration_;
     m.steady_state = steady_text_;
+    m.start = s_.start ? s_.start->description() : std::string();
     m.stop = stop_;
     m.cost.cpu_s = cpu_s_;
     m.cost.wall_s = wall_s_;
@@ -387,6 +389,7 @@ MethodSetup method_setup(std::string name, const cases::Case& c, double sigma, s
   s.particles = N;
   // Each simulated particle is one molecule: N of them fill n̄ h per unit of cross-section A.
   s.area = static_cast<double>(N) / (s.geometry.n_mean * s.geometry.h);
+  s.start = std::make_shared<const InitialState>(s.geometry, c.sampling.start);
   return s;
 }
 

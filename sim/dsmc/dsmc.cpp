@@ -47,7 +47,8 @@ class Engine final : public RunMethod {
         g_(make_geometry(c.physics, 1.0)),
         d_(c.physics.d),
         N_(c.dsmc.N),
-        layers_(c.sampling.layers) {
+        layers_(c.sampling.layers),
+        setup_(method_setup("dsmc", c, g_.sigma, N_)) {
     // σ = 1, λ̄ = 1 fix n̄ (geometry.hpp); the simulated column has cross-section A such that
     // N particles represent n̄ h per unit area: A = N/(n̄ h) (each particle is one molecule).
     A_ = static_cast<double>(N_) / (g_.n_mean * g_.h);
@@ -73,7 +74,7 @@ class Engine final : public RunMethod {
     v4_layer_.assign(layers_, 0.0);
   }
 
-  MethodSetup setup() const { return method_setup("dsmc", c_, g_.sigma, N_); }
+  const MethodSetup& setup() const { return setup_; }
 
   // ---- RunMethod ----
   void start_fresh() override {
@@ -208,13 +209,12 @@ class Engine final : public RunMethod {
   void init_particles() {
     rng_.reseed(seed_);
     resize_particles();
+    const InitialState& start = *setup_.start;
     Vec3 mom{};
     for (std::int64_t i = 0; i < N_; ++i) {
-      const double yy = g_.y_lo + g_.h * rng_.uniform();
-      const double f = (yy - g_.y_lo) / g_.h;
-      const double T = g_.walls ? g_.T_lo + (g_.T_hi - g_.T_lo) * f : 1.0;
-      const double u = g_.walls ? g_.U_lo + (g_.U_hi - g_.U_lo) * f : 0.0;
-      const double s = std::sqrt(T);
+      const double yy = start.draw_y(rng_);
+      const double u = start.u(yy);
+      const double s = std::sqrt(start.T(yy));
       y_[i] = yy;
       vx_[i] = u + s * rng_.normal();
       vy_[i] = s * rng_.normal();
@@ -551,6 +551,7 @@ class Engine final : public RunMethod {
   int d_;
   std::int64_t N_;
   int layers_;
+  MethodSetup setup_;  // the driver's facts of this run, with the initial state
   double A_ = 0, sigma_t_ = 0;
   ThermalWall wlo_, whi_;
   Rng rng_;
@@ -586,7 +587,7 @@ class Engine final : public RunMethod {
 LayerProfiles DsmcSimulator::run(const cases::Case& c, const RunOptions& opt) {
   const cases::Case k = with_particles(c, opt, &cases::Case::dsmc);
   detail::Engine e(k, opt.seed);
-  const MethodSetup s = e.setup();
+  const MethodSetup& s = e.setup();
   LayerProfiles p = run_driver(k, opt, s, e);
   diag_ = e.diagnostics();
   return p;

@@ -58,9 +58,7 @@ class Method final : public RunMethod {
   void start_fresh() override {
     rng_ = Rng(seed_);
     std::vector<Vec3> r, v;
-    const double T0 = cfg_.walls ? 0.5 * (g_.T_lo + g_.T_hi) : 1.0;
-    EdmdSystem::random_state(cfg_, N_, T0, cfg_.walls ? g_.U_lo : 0.0, cfg_.walls ? g_.U_hi : 0.0,
-                             rng_, r, v);
+    EdmdSystem::random_state(cfg_, N_, *setup_.start, rng_, r, v);
     sys_ = std::make_unique<EdmdSystem>(cfg_, std::move(r), std::move(v), &rng_);
   }
 

@@ -47,8 +47,13 @@ EdmdState EdmdSystem::state() const {
   return st;
 }
 
-void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, double u_lo,
-                              double u_hi, Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v) {
+namespace {
+
+// Random sequential insertion of N centres with heights from draw_y, velocities Maxwellian at
+// T(y) about u_x(y).
+template <class DrawY, class TOf, class UOf>
+void insert_random(const EdmdConfig& cfg, std::int64_t N, DrawY draw_y, TOf T_of, UOf u_of,
+                   Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v) {
   // Random sequential insertion with a σ-sized hash grid (cheap at the dilute densities this
   // code is for; gives up above ~30% of the random-close-packing fraction).
   const int d = cfg.d;
@@ -72,8 +77,8 @@ void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, d
   while (static_cast<std::int64_t>(r.size()) < N) {
     if (++tries > 1000 * N + 1000)
       throw std::runtime_error("edmd: could not place the particles without overlap");
-    Vec3 p{cfg.Lx * rng.uniform(), cfg.Ly * (rng.uniform() - 0.5),
-           d == 3 ? cfg.Lz * rng.uniform() : 0.0};
+    const double x = cfg.Lx * rng.uniform(), y = draw_y(rng);
+    Vec3 p{x, y, d == 3 ? cfg.Lz * rng.uniform() : 0.0};
     const int c[3] = {cell(p, 0), cell(p, 1), d == 3 ? cell(p, 2) : 0};
     bool ok = true;
     for (int dx = -1; dx <= 1 && ok; ++dx)
@@ -100,12 +105,10 @@ void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, d
         static_cast<int>(r.size()));
     r.push_back(p);
   }
-  const double s = std::sqrt(T);
   Vec3 mean;
   for (const Vec3& p : r) {
-    const double f = (p.y + 0.5 * cfg.Ly) / cfg.Ly;
-    Vec3 w{u_lo + (u_hi - u_lo) * f + s * rng.normal(), s * rng.normal(),
-           d == 3 ? s * rng.normal() : 0.0};
+    const double s = std::sqrt(T_of(p.y));
+    Vec3 w{u_of(p.y) + s * rng.normal(), s * rng.normal(), d == 3 ? s * rng.normal() : 0.0};
     v.push_back(w);
     mean += w;
   }
@@ -113,6 +116,22 @@ void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, d
     mean *= 1.0 / static_cast<double>(N);
     for (Vec3& w : v) w -= mean;
   }
+}
+
+}  // namespace
+
+void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, const InitialState& start,
+                              Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v) {
+  insert_random(
+      cfg, N, [&](Rng& g) { return start.draw_y(g); }, [&](double y) { return start.T(y); },
+      [&](double y) { return start.u(y); }, rng, r, v);
+}
+
+void EdmdSystem::random_state(const EdmdConfig& cfg, std::int64_t N, double T, double u_lo,
+                              double u_hi, Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v) {
+  insert_random(
+      cfg, N, [&](Rng& g) { return cfg.Ly * (g.uniform() - 0.5); }, [&](double) { return T; },
+      [&](double y) { return u_lo + (u_hi - u_lo) * (y + 0.5 * cfg.Ly) / cfg.Ly; }, rng, r, v);
 }
 
 // ---- diagnostics --------------------------------------------------------------------------

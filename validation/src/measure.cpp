@@ -395,6 +395,9 @@ Measured measure(const sim::LayerProfiles& P, const MeasureOptions& opt) {
   m.wall_degree = opt.wall_degree;
   m.blocks = P.n_blocks;
   m.stop = meta.stop;
+  m.start = meta.start;
+  m.warmup_time = meta.warmup_time;
+  m.sampled_time = P.n_blocks > 0 ? P.t_end.back() - P.t_start.front() : 0.0;
   m.convention = kConvention;
 
   // Bins: start from single blocks; re-bin in pairs while the lag-1 autocorrelation of the bin

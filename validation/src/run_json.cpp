@@ -44,7 +44,8 @@ const std::vector<std::string>& run_json_keys() {
       k.push_back(std::string(cases::name(q)) + "_err");
     }
     for (const char* s : {"class", "class_confidence", "class_reason", "blocks", "bins",
-                          "block_autocorr", "stop", "notes", "cost", "convention"})
+                          "block_autocorr", "stop", "start", "warmup_time", "sampled_time", "notes",
+                          "cost", "convention"})
       k.push_back(s);
     return k;
   }();
@@ -73,6 +74,9 @@ json run_json(const Measured& m) {
   j["bins"] = m.bins;
   j["block_autocorr"] = num(m.block_autocorr);
   j["stop"] = m.stop;
+  j["start"] = m.start;
+  j["warmup_time"] = num(m.warmup_time);
+  j["sampled_time"] = num(m.sampled_time);
   j["notes"] = m.notes;
   j["cost"] = {{"cpu_s", m.cost.cpu_s},
                {"wall_s", m.cost.wall_s},
@@ -105,6 +109,9 @@ Measured measured_from_json(const json& j) {
   m.blocks = j.at("blocks").get<int>();
   m.bins = j.at("bins").get<int>();
   m.stop = j.at("stop").get<std::string>();
+  m.start = j.at("start").get<std::string>();
+  m.warmup_time = from(j, "warmup_time");
+  m.sampled_time = from(j, "sampled_time");
   m.block_autocorr = from(j, "block_autocorr");
   m.notes = j.at("notes").get<std::string>();
   const json& c = j.at("cost");

@@ -29,6 +29,7 @@ namespace {
 struct RunArgs {
   std::string case_path, method = "dsmc", out, checkpoint, target;
   std::string seed = "1";
+  std::vector<std::string> settings;  // --set table.key=value
   std::optional<std::int64_t> N;
   double max_cpu = 0;
   int max_blocks = 1024;
@@ -69,7 +70,7 @@ int run_case(const RunArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("granval run: --method: ") + e.what());
   }
-  const cases::Case c = cases::load_case(a.case_path);  // CaseError → exit 2 in main
+  const cases::Case c = cases::load_case(a.case_path, a.settings);  // CaseError → exit 2
   if (a.N) {
     // --N replaces the method's N; the case's own range check decides (particles per layer,
     // the particle limit), before any work.
@@ -172,6 +173,9 @@ Command add_run(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", args->seed, "random seed")->capture_default_str();
   sub->add_option("--N", args->N, "particle number (overrides the case)");
+  sub->add_option("--set", args->settings,
+                  "override a case key: --set dsmc.dt_per_tcoll=0.1 --set sampling.start='\"linear\"'")
+      ->allow_extra_args(false);
   sub->add_option("--out", args->out, "write the layer profiles to this HDF5 file");
   sub->add_flag("--json", args->json, "print one JSON object (validation/README.md)");
   sub->add_option("--checkpoint", args->checkpoint, "checkpoint file");

@@ -35,6 +35,10 @@ struct Sampling {
   double warmup_max = 2000.0;    // give up (error) if not steady by then
   double block_time = 50.0;      // duration of one sampling block
   double sample_interval = 0.0;  // time between snapshots; 0 = method default
+  // The gas a walls case starts from: the Couette–Fourier state of theory::couette_state
+  // (SPEC §5 profiles with Grad's γ; a warm start) or uniform density with T and u_x linear
+  // between the walls. Without walls the start is uniform either way.
+  enum class Start { theory, linear } start = Start::theory;
 };
 
 struct DsmcSettings {

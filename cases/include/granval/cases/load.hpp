@@ -17,9 +17,12 @@ struct CaseError : std::runtime_error {
 };
 
 // The case library of a case file is its directory: rule_sets name files in <library>/rules/.
-Case load_case(const std::string& path);  // throws CaseError
+// settings: "table.key=value" (a TOML value: dsmc.dt_per_tcoll=0.1, sampling.start="linear"),
+// each replacing or adding one key of the file before it is read and checked — what
+// `granval run --set` and `granval tradeoff` vary. A bad setting is a CaseError naming it.
+Case load_case(const std::string& path, const std::vector<std::string>& settings = {});
 Case parse_case(const std::string& toml_text, const std::string& source_name,
-                const std::string& library = "");
+                const std::string& library = "", const std::vector<std::string>& settings = {});
 void check_case(const Case& c);  // range checks; throws CaseError
 
 }  // namespace granval::cases

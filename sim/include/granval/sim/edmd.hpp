@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "granval/sim/initial_state.hpp"
 #include "granval/sim/rng.hpp"
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/simulator.hpp"
@@ -82,8 +83,11 @@ class EdmdSystem {
   // the future depends only on state(), so a run resumed from state() is identical.
   void resync() { sort_particles(); }
 
-  // Random non-overlapping positions (uniform in the box; centres within the walls) and
-  // Maxwellian velocities at temperature T about u_x(y) linear from u_lo to u_hi.
+  // Random non-overlapping positions (centres within the walls) with heights drawn from
+  // `start`'s density, and Maxwellian velocities at its T(y) about its u_x(y) (a run's start).
+  static void random_state(const EdmdConfig& cfg, std::int64_t N, const InitialState& start,
+                           Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v);
+  // The same with uniform density, temperature T, u_x(y) linear from u_lo to u_hi (tests).
   static void random_state(const EdmdConfig& cfg, std::int64_t N, double T, double u_lo,
                            double u_hi, Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v);
 

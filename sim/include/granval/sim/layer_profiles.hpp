@@ -60,6 +60,7 @@ struct RunMeta {
   double warmup_time = 0.0;  // simulated time spent before the first block
   double block_time = 0.0;   // simulated time per block, as run (LayerProfiles::t_start/t_end)
   std::string steady_state;  // how steady state was declared (criterion and outcome)
+  std::string start;         // the gas the run started from (InitialState::description)
   // Why sampling ended: "sampling.blocks = 16 blocks", "enough after 23 blocks: …", "CPU
   // budget of 60 s reached after 9 blocks" (RunOptions::check, max_cpu_s).
   std::string stop;

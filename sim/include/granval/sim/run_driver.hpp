@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,7 @@
 #include "granval/cases/load.hpp"
 #include "granval/sim/checkpoint.hpp"
 #include "granval/sim/geometry.hpp"
+#include "granval/sim/initial_state.hpp"
 #include "granval/sim/layer_profiles.hpp"
 #include "granval/sim/sampler.hpp"
 #include "granval/sim/simulator.hpp"
@@ -46,8 +48,11 @@ struct MethodSetup {
   Geometry geometry;  // internal units with the method's particle diameter
   std::int64_t particles = 0;
   double area = 0.0;  // cross-section A = N/(n̄ h) of the column: fluxes are per unit of A
+  // The gas start_fresh() draws (sampling.start); its description() is RunMeta::start.
+  std::shared_ptr<const InitialState> start;
 };
-// The setup of a method with diameter sigma and N particles for case c (A = N/(n̄ h)).
+// The setup of a method with diameter sigma and N particles for case c (A = N/(n̄ h)); builds
+// the initial state once (theory::couette_state for sampling.start = "theory").
 MethodSetup method_setup(std::string name, const cases::Case& c, double sigma, std::int64_t N);
 
 // The physics of one method. The driver calls start_fresh() or load() once, then advance()

@@ -88,6 +88,8 @@ struct Measured {
   std::vector<DegreeVariant> degree_scan;  // degree − 1 and degree + 1, when enabled
   int blocks = 0;                          // time blocks in the input
   std::string stop;                        // why the run's sampling ended (RunMeta::stop)
+  std::string start;                       // the gas the run started from (RunMeta::start)
+  double warmup_time = 0, sampled_time = 0;  // simulated time before and in the blocks
   int bins = 0;                            // jackknife bins used (blocks after re-binning)
   double block_autocorr = std::numeric_limits<double>::quiet_NaN();  // mean lag-1 autocorr.
   std::string convention;  // transport-coefficient convention (SPEC §2), stated in output
