@@ -26,8 +26,12 @@ constexpr int kCheckpointVersion = 2;
 
 enum class Phase : int { warmup, test, sampling, done };
 
+// CPU time of the calling thread: a run is one thread, and runs of `granval validate -j 2`
+// share the process (std::clock() would charge each run with both).
 double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // A wall's tallies over `duration` as fluxes per unit area and time.

@@ -4,26 +4,34 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "granval/cases/load.hpp"
 #include "granval/sim/h5io.hpp"
 #include "granval/sim/simulator.hpp"
 #include "granval/validation/baselines.hpp"
 #include "granval/validation/judge.hpp"
+#include "granval/validation/parallel.hpp"
+#include "granval/validation/trade_model.hpp"
 #include "granval/validation/sweeps.hpp"
 
 namespace granval::validation {
 
 namespace fs = std::filesystem;
 using cases::Method;
+
+namespace {
+std::int64_t run_particles(const RunRecord& r) {
+  return r.method == Method::dsmc ? r.c.dsmc.N : r.method == Method::edmd ? r.c.edmd.N : r.c.lammps.N;
+}
+}  // namespace
 
 int exit_status(const ValidationReport& r) {
   int judged = 0, skipped = 0;
@@ -173,30 +181,81 @@ void Harness::execute_one(RunRecord& r) const {
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void Harness::estimate(Plan& plan) const {
+  std::map<cases::Method, std::optional<TradeModel>> models;
+  for (RunRecord& r : plan.runs) {
+    r.estimate_cpu_s = std::numeric_limits<double>::quiet_NaN();
+    r.estimate_from = "no estimate";
+    const std::string js = stored_measurement(r);
+    const bool stored = fs::exists(js) && fs::exists(stored_profiles(r));
+    if (stored && o_.mode != RunMode::simulate) {
+      r.estimate_cpu_s = 0.0, r.estimate_from = "stored run (reused)";
+      continue;
+    }
+    if (stored) {
+      try {
+        const Measurement m = read_measurement(js);
+        const double pt = static_cast<double>(m.cost.particles) *
+                          (m.measured ? m.measured->warmup_time + m.measured->sampled_time : 0.0);
+        if (m.cost.cpu_s > 0 && pt > 0) {
+          const double T = m.measured->warmup_time + r.c.sampling.blocks * r.c.sampling.block_time;
+          r.estimate_cpu_s = m.cost.cpu_s / pt * static_cast<double>(run_particles(r)) * T;
+          r.estimate_from = "previous run";
+          continue;
+        }
+      } catch (const std::exception&) {
+        // an unreadable stored run: estimate from the model
+      }
+    }
+    if (!models.count(r.method) && !o_.trade_models_dir.empty())
+      models[r.method] = load_trade_model(o_.trade_models_dir, r.method);
+    if (models[r.method]) {
+      r.estimate_cpu_s = estimate_cpu(*models[r.method], r.c, r.method);
+      r.estimate_from = "trade model " + models[r.method]->source;
+    }
+  }
+}
+
+Schedule schedule(const Plan& plan, int jobs, double budget_s) {
+  Schedule s;
+  std::vector<double> free_at(std::max(1, jobs), 0.0);
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    double e = plan.runs[i].estimate_cpu_s;
+    if (!std::isfinite(e)) ++s.unknown, e = 0.0;
+    auto w = std::min_element(free_at.begin(), free_at.end());
+    *w += e;
+    s.cpu_s += e;
+    if (budget_s > 0 && *w > budget_s) s.over.push_back(i);
+  }
+  s.eta_s = *std::max_element(free_at.begin(), free_at.end());
+  return s;
+}
+
 void Harness::execute(Plan& plan) const {
   std::vector<RunRecord>& runs = plan.runs;
-  std::atomic<std::size_t> next{0}, done{0};
+  std::size_t done = 0;
+  double left = 0.0;  // estimated CPU of the runs not finished
+  for (const RunRecord& r : runs)
+    if (std::isfinite(r.estimate_cpu_s)) left += r.estimate_cpu_s;
   std::mutex io;
-  const int nthreads = std::max(1, std::min<int>(o_.jobs, static_cast<int>(runs.size())));
   const bool talk = o_.progress && o_.mode != RunMode::reuse_only;
-  const auto worker = [&] {
-    for (std::size_t i; (i = next++) < runs.size();) {
-      if (talk) {
-        std::lock_guard<std::mutex> l(io);
-        std::fprintf(stderr, "[%zu/%zu] %s: start\n", i + 1, runs.size(), runs[i].key().c_str());
-      }
-      execute_one(runs[i]);
+  parallel_for(runs.size(), o_.jobs, [&](std::size_t i) {
+    if (talk) {
       std::lock_guard<std::mutex> l(io);
-      ++done;
-      if (talk)
-        std::fprintf(stderr, "[%zu/%zu done] %s: %s (%.0f s)\n", done.load(), runs.size(),
-                     runs[i].key().c_str(), runs[i].error.empty() ? "ok" : runs[i].error.c_str(),
-                     runs[i].wall_s);
+      std::fprintf(stderr, "[%zu/%zu] %s: start\n", i + 1, runs.size(), runs[i].key().c_str());
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    execute_one(runs[i]);
+    std::lock_guard<std::mutex> l(io);
+    ++done;
+    if (std::isfinite(runs[i].estimate_cpu_s)) left -= runs[i].estimate_cpu_s;
+    if (talk)
+      std::fprintf(stderr, "[%zu/%zu done] %s: %s (%.0f s)%s\n", done, runs.size(),
+                   runs[i].key().c_str(), runs[i].error.empty() ? "ok" : runs[i].error.c_str(),
+                   runs[i].wall_s,
+                   left > 0 && done < runs.size()
+                       ? fmt::format(", ETA {:.0f} s", left / std::max(1, o_.jobs)).c_str()
+                       : "");
+  });
 }
 
 ValidationReport Harness::judge(Plan& plan) const {

@@ -88,8 +88,13 @@ json run_json(const Measured& m) {
 
 Measured measured_from_json(const json& j) {
   Measured m;
+  // Keys added after stored runs existed are optional (a run stored before them reads back).
+  const auto optional = [](const std::string& k) {
+    return k == "start" || k == "warmup_time" || k == "sampled_time";
+  };
   for (const auto& k : run_json_keys())
-    if (!j.contains(k)) throw std::invalid_argument("run JSON: missing key \"" + k + "\"");
+    if (!j.contains(k) && !optional(k))
+      throw std::invalid_argument("run JSON: missing key \"" + k + "\"");
   m.case_name = j.at("case").get<std::string>();
   m.method = j.at("method").get<std::string>();
   m.seed = j.at("seed").get<std::uint64_t>();
@@ -109,9 +114,9 @@ Measured measured_from_json(const json& j) {
   m.blocks = j.at("blocks").get<int>();
   m.bins = j.at("bins").get<int>();
   m.stop = j.at("stop").get<std::string>();
-  m.start = j.at("start").get<std::string>();
-  m.warmup_time = from(j, "warmup_time");
-  m.sampled_time = from(j, "sampled_time");
+  m.start = j.value("start", std::string());
+  m.warmup_time = j.contains("warmup_time") ? from(j, "warmup_time") : 0.0;
+  m.sampled_time = j.contains("sampled_time") ? from(j, "sampled_time") : 0.0;
   m.block_autocorr = from(j, "block_autocorr");
   m.notes = j.at("notes").get<std::string>();
   const json& c = j.at("cost");

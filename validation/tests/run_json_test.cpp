@@ -31,7 +31,8 @@ TEST(RunJson, HasExactlyTheDocumentedKeys) {
                                 "class_reason", "block_autocorr",
                                 "notes",        "cost",
                                 "convention",   "blocks",
-                                "stop"};
+                                "stop",         "start",
+                                "warmup_time",  "sampled_time"};
   for (gc::Quantity q : gc::all_quantities())
     if (gc::info(q).scope == gc::Scope::measured) {
       want.insert(std::string(gc::name(q)));

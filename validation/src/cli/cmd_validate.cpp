@@ -15,6 +15,7 @@
 #include "granval/validation/report_text.hpp"
 #include "granval/validation/results_h5.hpp"
 #include "granval/validation/theory_checks.hpp"
+#include "granval/validation/trade_model.hpp"
 #include "granval/version.hpp"
 
 namespace granval::cli {
@@ -30,6 +31,8 @@ struct Options {
   bool json = false, reuse = false, reuse_only = false, simulate_only = false;
   bool no_theory = false, theory_only = false, no_figures = false, no_report = false;
   bool check_power = false;
+  std::string budget;  // --budget 20m
+  bool force = false;
   std::string seed = "1";
   // list-tests
   std::string granval, label = "validation", output;
@@ -84,6 +87,7 @@ gv::HarnessOptions harness_options(const Options& o, const std::string& out) {
   h.rules = o.rules;
   h.seed = parse_seed("", o.seed);
   h.jobs = o.jobs;
+  h.trade_models_dir = (fs::path(h.library).parent_path() / "validation" / "trade_models").string();
   return h;
 }
 
@@ -158,6 +162,45 @@ void add_common(CLI::App* sub, Options& o) {
   sub->add_option("--seed", o.seed, "base random seed")->capture_default_str();
 }
 
+// The plan before any run: each run's estimated CPU and its source, the ETA on -j jobs; with
+// --budget, the runs (and their rules) that would end after it: status 2 unless --force.
+int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
+  double budget_s = 0;
+  if (!o.budget.empty()) {
+    try {
+      budget_s = gv::parse_duration(o.budget);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--budget ") + e.what());
+    }
+  }
+  harness.estimate(plan);
+  const gv::Schedule sch = gv::schedule(plan, o.jobs, budget_s);
+  std::fprintf(stderr, "plan: %zu runs on %d job(s), estimated %.0f CPU-s, ETA %.1f min%s\n",
+               plan.runs.size(), o.jobs, sch.cpu_s, sch.eta_s / 60,
+               sch.unknown ? fmt::format(" ({} without an estimate)", sch.unknown).c_str() : "");
+  if (plan.runs.size() > 1 || budget_s > 0)
+    for (const auto& r : plan.runs)
+      std::fprintf(stderr, "  %-32s %8.0f CPU-s  (%s)\n", r.key().c_str(), r.estimate_cpu_s,
+                   r.estimate_from.c_str());
+  if (sch.over.empty()) return 0;
+  std::fprintf(stderr, "granval validate: the plan exceeds --budget %s (ETA %.1f min); %zu runs "
+               "would end after it and their rules go unjudged:\n",
+               o.budget.c_str(), sch.eta_s / 60, sch.over.size());
+  for (std::size_t i : sch.over) {
+    const auto& r = plan.runs[i];
+    std::string ids;
+    for (const auto& rule : r.c.rules) ids += (ids.empty() ? "" : ", ") + rule.id;
+    std::fprintf(stderr, "  %s: %s\n", r.key().c_str(), ids.c_str());
+  }
+  if (o.force) {
+    std::fprintf(stderr, "granval validate: --force: running the whole plan anyway\n");
+    return 0;
+  }
+  std::fprintf(stderr, "granval validate: exit 2 (pass --force to run anyway, or select less "
+               "with --cases/--method, or a smaller --preset)\n");
+  return 2;
+}
+
 int validate(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.theory_only && o.no_theory)
@@ -174,6 +217,7 @@ int validate(const Options& o) {
     if (!o.rules.empty() && !any_rule_matches(plan, o.rules))  // before any simulation
       throw UsageError("--rules " + o.rules + ": no rule of the selected runs matches");
     if (ho.mode != gv::RunMode::reuse_only) prepare_dir(ho.runs_dir, "--runs");
+    if (ho.mode != gv::RunMode::reuse_only && check_plan(harness, plan, o) != 0) return 2;
     harness.execute(plan);
     if (o.simulate_only) {
       int bad = 0;
@@ -328,6 +372,10 @@ Command add_validate(CLI::App& app) {
   sub->add_flag("--theory-only", o->theory_only, "only the theory checks");
   sub->add_flag("--no-figures", o->no_figures, "do not run the figure script");
   sub->add_flag("--no-report", o->no_report, "write no results.h5 and report.md (ctest)");
+  sub->add_option("--budget", o->budget,
+                  "wall-clock budget (90s, 20m, 1.5h): estimate every run first; if the plan "
+                  "exceeds it, name the rules that would go unjudged and exit 2");
+  sub->add_flag("--force", o->force, "with --budget: run a plan that exceeds it anyway");
   sub->add_flag("--check-power", o->check_power,
                 "exit 1 if a rule cannot fail: its band reaches half the spread of its quantity");
   return {sub, [o]() { return validate(*o); }};

@@ -39,5 +39,6 @@ Command add_validate(CLI::App& app);    // cmd_validate.cpp: granval validate
 Command add_baseline(CLI::App& app);    // cmd_validate.cpp: granval baseline update
 Command add_list_tests(CLI::App& app);  // cmd_validate.cpp: granval list-tests
 Command add_vocabulary(CLI::App& app);  // cmd_vocabulary.cpp: granval vocabulary
+Command add_tradeoff(CLI::App& app);    // cmd_tradeoff.cpp: granval tradeoff
 
 }  // namespace granval::cli

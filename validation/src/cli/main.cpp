@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
 
   std::vector<Command> commands;
   for (auto add : {add_theory, add_phase, add_run, add_measure, add_validate, add_baseline,
-                   add_list_tests, add_vocabulary})
+                   add_list_tests, add_vocabulary, add_tradeoff})
     commands.push_back(add(app));
 
   // CLI11 reports an unknown command as "A subcommand is required"; name it instead.

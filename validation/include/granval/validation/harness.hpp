@@ -34,6 +34,7 @@ struct HarnessOptions {
   std::string rules;  // glob on rule ids ("" = all)
   std::uint64_t seed = 1;
   int jobs = 1;
+  std::string trade_models_dir;  // validation/trade_models: cost estimates of unseen runs
   bool keep_profiles = false;  // keep each run's profiles in memory (results.h5 needs them)
   bool progress = true;        // progress lines on stderr
 };
@@ -49,6 +50,9 @@ struct RunRecord {
   std::optional<Measurement> measurement;
   std::vector<Verdict> verdicts;
   double wall_s = 0.0;  // simulate (or read) and measure
+  // Harness::estimate: expected CPU seconds (NaN: unknown) and where the figure comes from.
+  double estimate_cpu_s = 0.0;
+  std::string estimate_from;
   std::string key() const { return c.name + "." + std::string(cases::name(method)); }
 };
 
@@ -101,8 +105,12 @@ class Harness {
   // The selected runs and sweeps, at the preset's resolution. Throws cases::CaseError for bad
   // case files or an empty selection.
   Plan plan() const;
+  // The expected CPU of every run before it starts: 0 for one that will be reused; its stored
+  // previous run's CPU per particle and unit time × N × (its warm-up + the planned sampling);
+  // else the method's trade model (trade_model.hpp); else NaN.
+  void estimate(Plan& plan) const;
   // Simulate (or reuse) and measure every run of the plan, `jobs` at a time; a failure is
-  // recorded in its run, never thrown.
+  // recorded in its run, never thrown. Progress lines carry an ETA from the estimates.
   void execute(Plan& plan) const;
   // The verdicts of the selected rules of every run and sweep, and the rules' power. The runs
   // move into the report.
@@ -115,6 +123,16 @@ class Harness {
   void execute_one(RunRecord& r) const;
   HarnessOptions o_;
 };
+
+// A plan against a wall-clock budget: runs assigned in plan order to the first free of `jobs`
+// workers at their estimated CPU (unknown estimates count as 0); `eta_s` the makespan, `over`
+// the runs that would end after budget_s (all of them when budget_s <= 0 is not given).
+struct Schedule {
+  double eta_s = 0.0, cpu_s = 0.0;
+  int unknown = 0;                // runs without an estimate
+  std::vector<std::size_t> over;  // indices into plan.runs
+};
+Schedule schedule(const Plan& plan, int jobs, double budget_s);
 
 // The power of every rule of a report (issue 11, item 7). A rule whose reference depends on
 // the case (grad, ns, baseline, another method; sweep transitions) is vacuous when its band

@@ -1,0 +1,43 @@
+// A committed trade model (validation/trade_models/<method>.toml, written by granval tradeoff;
+// schema in validation/README.md) and what the harness plans with it: the CPU cost of a run
+// before it starts (granval validate's plan, ETA and --budget).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granval/cases/case.hpp"
+
+namespace granval::validation {
+
+struct TradeModel {
+  std::string method, source, commit, date;
+  double cost_rate = 0.0;  // CPU-s per particle per unit of simulated time at the reference
+  struct Knob {
+    std::string key;
+    double ref = 1.0, cost_power = 0.0;
+  };
+  std::vector<Knob> knobs;
+};
+
+// The model of `method` in dir (dir/<method>.toml); nullopt when there is none. Throws
+// std::runtime_error for a malformed file.
+std::optional<TradeModel> load_trade_model(const std::string& dir, cases::Method method);
+
+// A knob's value in a case ("dsmc.dt_per_tcoll", "physics.solid_fraction", "lammps.N", …); NaN
+// for a key the model may name but the case has no number for.
+double knob_value(const cases::Case& c, const std::string& key);
+
+// The simulated time a run of c is expected to take: the warm-up, max(warmup_min, 250) capped
+// at warmup_max (250: the mean warm-up of A–F from the theory start with the cases' floor,
+// bench/RESULTS.md), plus blocks × block_time.
+double expected_sim_time(const cases::Case& c);
+
+// CPU seconds of a run of c: cost_rate × N × expected_sim_time × Π (value/ref)^cost_power.
+double estimate_cpu(const TradeModel& m, const cases::Case& c, cases::Method method);
+
+// "90", "90s", "20m", "1.5h" → seconds; throws std::invalid_argument.
+double parse_duration(const std::string& text);
+
+}  // namespace granval::validation

@@ -1,0 +1,93 @@
+// Trade models (trade_model.hpp).
+#include "granval/validation/trade_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+namespace granval::validation {
+
+namespace {
+constexpr double kTypicalWarmup = 250.0;  // expected_sim_time
+}
+
+std::optional<TradeModel> load_trade_model(const std::string& dir, cases::Method method) {
+  const std::string path = dir + "/" + std::string(cases::name(method)) + ".toml";
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(path + ": " + std::string(e.description()));
+  }
+  TradeModel m;
+  m.source = path;
+  m.method = t["method"].value_or(std::string());
+  m.commit = t["commit"].value_or(std::string());
+  m.date = t["date"].value_or(std::string());
+  m.cost_rate = t["cost_rate"].value_or(0.0);
+  if (m.method != cases::name(method) || !(m.cost_rate > 0) || !std::isfinite(m.cost_rate))
+    throw std::runtime_error(path + ": expected method = \"" + std::string(cases::name(method)) +
+                             "\" and cost_rate > 0");
+  if (const toml::array* knobs = t["knobs"].as_array())
+    for (const toml::node& n : *knobs) {
+      const toml::table* k = n.as_table();
+      if (!k) throw std::runtime_error(path + ": [[knobs]] entries must be tables");
+      TradeModel::Knob kn{(*k)["key"].value_or(std::string()), (*k)["ref"].value_or(1.0),
+                          (*k)["cost_power"].value_or(0.0)};
+      if (kn.key.empty() || !(kn.ref > 0))
+        throw std::runtime_error(path + ": a knob needs key and ref > 0");
+      m.knobs.push_back(kn);
+    }
+  return m;
+}
+
+double knob_value(const cases::Case& c, const std::string& key) {
+  if (key == "dsmc.dt_per_tcoll") return c.dsmc.dt_per_tcoll;
+  if (key == "dsmc.cells_per_mfp") return c.dsmc.cells_per_mfp;
+  if (key == "dsmc.N") return static_cast<double>(c.dsmc.N);
+  if (key == "edmd.N") return static_cast<double>(c.edmd.N);
+  if (key == "lammps.N") return static_cast<double>(c.lammps.N);
+  if (key == "physics.solid_fraction") return c.physics.solid_fraction;
+  if (key == "lammps.contact_time" && c.lammps.contact_time > 0) return c.lammps.contact_time;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+double expected_sim_time(const cases::Case& c) {
+  const cases::Sampling& s = c.sampling;
+  return std::min(std::max(s.warmup_min, kTypicalWarmup), s.warmup_max) + s.blocks * s.block_time;
+}
+
+double estimate_cpu(const TradeModel& m, const cases::Case& c, cases::Method method) {
+  const double N = static_cast<double>(method == cases::Method::dsmc   ? c.dsmc.N
+                                       : method == cases::Method::edmd ? c.edmd.N
+                                                                       : c.lammps.N);
+  double f = 1.0;
+  for (const TradeModel::Knob& k : m.knobs) {
+    const double v = knob_value(c, k.key);
+    if (std::isfinite(v) && v > 0) f *= std::pow(v / k.ref, k.cost_power);
+  }
+  return m.cost_rate * N * expected_sim_time(c) * f;
+}
+
+double parse_duration(const std::string& text) {
+  std::size_t used = 0;
+  double v = std::numeric_limits<double>::quiet_NaN();
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  const std::string unit = text.substr(std::min(used, text.size()));
+  const double scale = unit.empty() || unit == "s" ? 1.0
+                       : unit == "m"               ? 60.0
+                       : unit == "h"               ? 3600.0
+                                                   : std::numeric_limits<double>::quiet_NaN();
+  if (used == 0 || !std::isfinite(v) || !(v > 0) || !std::isfinite(scale))
+    throw std::invalid_argument("'" + text + "', expected a duration > 0: 90, 90s, 20m or 1.5h");
+  return v * scale;
+}
+
+}  // namespace granval::validation
