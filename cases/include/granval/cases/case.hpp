@@ -44,10 +44,13 @@ struct Sampling {
 struct DsmcSettings {
   std::int64_t N = 200000;     // simulated particles (seed: 2×10⁵)
   double cells_per_mfp = 3.0;  // collision cells per local mean free path (cell <= λ/3)
-  // Time step as a fraction of the shortest local mean collision time. 0.05: at 0.2 the
-  // homogeneous cooling rate comes out 2.3% fast (ζ* = 0.08139 ± 0.00014 vs 0.07953 ± 0.00009
-  // at 0.05, 2026-12-13), which shifts γ by ≈ −4e−4 and moves the class boundaries.
-  double dt_per_tcoll = 0.05;
+  // Time step as a fraction of the shortest local mean collision time. 0.2 (the trade study of
+  // system A, bench/RESULTS.md "Trade studies"): against dt = 0.05 it halves the CPU and moves
+  // γ by −4e−5 ± 4e−5, η* by +0.09%, θ_x, θ_y by < 1e−4 (fits c dt², 4 seeds). The 2.3% fast
+  // homogeneous cooling once seen at 0.2 was block-time bookkeeping (fixed); the scheme's own
+  // error in ζ* is −0.66% at 0.2, −0.23% at 0.05 (sim/dsmc/tests/release/
+  // test_dsmc_cooling_dt.cpp), so homogeneous_cooling.toml keeps 0.05.
+  double dt_per_tcoll = 0.2;
 };
 
 struct EdmdSettings {
