@@ -211,7 +211,7 @@ void Harness::estimate(Plan& plan) const {
       models[r.method] = load_trade_model(o_.trade_models_dir, r.method);
     if (models[r.method]) {
       r.estimate_cpu_s = estimate_cpu(*models[r.method], r.c, r.method);
-      r.estimate_from = "trade model " + models[r.method]->source;
+      r.estimate_from = "trade model " + fs::path(models[r.method]->source).filename().string();
     }
   }
 }

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -178,10 +180,20 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
   std::fprintf(stderr, "plan: %zu runs on %d job(s), estimated %.0f CPU-s, ETA %.1f min%s\n",
                plan.runs.size(), o.jobs, sch.cpu_s, sch.eta_s / 60,
                sch.unknown ? fmt::format(" ({} without an estimate)", sch.unknown).c_str() : "");
-  if (plan.runs.size() > 1 || budget_s > 0)
+  // Each run when there are few; else how many runs each source estimated.
+  if (plan.runs.size() <= 30) {
     for (const auto& r : plan.runs)
       std::fprintf(stderr, "  %-32s %8.0f CPU-s  (%s)\n", r.key().c_str(), r.estimate_cpu_s,
                    r.estimate_from.c_str());
+  } else {
+    std::map<std::string, std::pair<int, double>> by;
+    for (const auto& r : plan.runs) {
+      auto& [n, cpu] = by[r.estimate_from];
+      ++n, cpu += std::isfinite(r.estimate_cpu_s) ? r.estimate_cpu_s : 0.0;
+    }
+    for (const auto& [from, v] : by)
+      std::fprintf(stderr, "  %4d runs, %8.0f CPU-s: %s\n", v.first, v.second, from.c_str());
+  }
   if (sch.over.empty()) return 0;
   std::fprintf(stderr, "granval validate: the plan exceeds --budget %s (ETA %.1f min); %zu runs "
                "would end after it and their rules go unjudged:\n",
