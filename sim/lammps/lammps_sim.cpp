@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -365,6 +366,11 @@ class LammpsSimulator final : public Simulator {
   std::string_view name() const override { return "lammps"; }
   LayerProfiles run(const cases::Case& c, const RunOptions& opt) override {
     const cases::Case k = with_particles(c, opt, &cases::Case::lammps);
+    // One LAMMPS run at a time in a process: lammps_open_no_mpi initialises MPI on first use
+    // (two threads doing it abort the process: "MPI_Init … more than once") and the MPI
+    // library is not initialised for concurrent calls. Other methods still run alongside.
+    static std::mutex one_at_a_time;
+    const std::lock_guard<std::mutex> lock(one_at_a_time);
     Method m(k, opt.seed);
     return run_driver(k, opt, m.setup(), m);
   }
