@@ -386,14 +386,24 @@ void check(const Case& c, const Checker& k) {
       k.bad("name", "\"" + c.name + "\"", "letters, digits, '_', '-' or '.'");
   if (ph.d != 2 && ph.d != 3) k.bad("physics.d", std::to_string(ph.d), "d = 2 or d = 3");
   if (!(ph.alpha > 0 && ph.alpha <= 1)) k.bad("physics.alpha", fmt_num(ph.alpha), "0 < alpha <= 1");
-  if (!(ph.T_ratio > 0) || !std::isfinite(ph.T_ratio))
-    k.bad("physics.T_ratio", fmt_num(ph.T_ratio), "T_ratio > 0 (T+/T-, finite)");
-  if (!(ph.h > 0) || !std::isfinite(ph.h)) k.bad("physics.h", fmt_num(ph.h), "h > 0 (finite)");
-  if (!(ph.dU >= 0) || !std::isfinite(ph.dU))
-    k.bad("physics.dU", fmt_num(ph.dU), "dU >= 0 (finite; U+ - U- in sqrt(2T-/m))");
-  if (!std::isfinite(ph.U_mean)) k.bad("physics.U_mean", fmt_num(ph.U_mean), "a finite number");
-  if (!(ph.solid_fraction > 0 && ph.solid_fraction < 0.5))
-    k.bad("physics.solid_fraction", fmt_num(ph.solid_fraction), "0 < solid_fraction < 0.5");
+  // lo <= x <= hi (false for nan): "<lo> <= <name> <= <hi>" in the message (README limits).
+  const auto range = [&](const std::string& key, double x, double lo, double hi,
+                         const std::string& note = "") {
+    if (!(x >= lo && x <= hi)) {
+      const std::string n = key.substr(key.rfind('.') + 1);
+      k.bad(key, fmt_num(x), fmt_num(lo) + " <= " + n + " <= " + fmt_num(hi) + note);
+    }
+  };
+  range("physics.T_ratio", ph.T_ratio, kMinTRatio, kMaxTRatio, " (T+/T-)");
+  range("physics.h", ph.h, kMinH, kMaxH);
+  range("physics.dU", ph.dU, 0, kMaxDU, " (U+ - U- in sqrt(2T-/m))");
+  range("physics.U_mean", ph.U_mean, -kMaxUMean, kMaxUMean);
+  range("physics.solid_fraction", ph.solid_fraction, kMinSolidFraction, kMaxSolidFraction);
+  const bool edmd = std::find(c.methods.begin(), c.methods.end(), Method::edmd) != c.methods.end();
+  if (edmd && ph.solid_fraction > kMaxSolidFractionEdmd)
+    k.bad("physics.solid_fraction", fmt_num(ph.solid_fraction),
+          "solid_fraction <= " + fmt_num(kMaxSolidFractionEdmd) +
+              " when methods include edmd (its random insertion stalls above)");
   if (!ph.walls && ph.dU != 0)
     k.bad("physics.dU", fmt_num(ph.dU), "dU = 0 when walls = false (no walls to shear)");
   if (!ph.walls && ph.T_ratio != 1)
@@ -409,16 +419,22 @@ void check(const Case& c, const Checker& k) {
     k.bad("sampling.blocks", std::to_string(s.blocks),
           "blocks * layers <= " + std::to_string(kMaxBlockLayers) + " (sampling.layers = " +
               std::to_string(s.layers) + "; the profiles of every block are kept in memory)");
-  if (!(s.warmup_min >= 0) || !std::isfinite(s.warmup_min))
-    k.bad("sampling.warmup_min", fmt_num(s.warmup_min), "warmup_min >= 0 (finite)");
-  if (!(s.warmup_max >= s.warmup_min) || !std::isfinite(s.warmup_max))
+  range("sampling.warmup_min", s.warmup_min, 0, kMaxWarmup);
+  if (!(s.warmup_max >= s.warmup_min && s.warmup_max <= kMaxWarmup))
     k.bad("sampling.warmup_max", fmt_num(s.warmup_max),
-          "warmup_max >= warmup_min = " + fmt_num(s.warmup_min));
-  if (!(s.block_time > 0) || !std::isfinite(s.block_time))
-    k.bad("sampling.block_time", fmt_num(s.block_time), "block_time > 0");
-  if (!(s.sample_interval >= 0) || !(s.sample_interval < s.block_time))
+          "warmup_min = " + fmt_num(s.warmup_min) + " <= warmup_max <= " + fmt_num(kMaxWarmup));
+  range("sampling.block_time", s.block_time, kMinBlockTime, kMaxBlockTime);
+  if (s.warmup_max / s.block_time > kMaxPasses)
+    k.bad("sampling.block_time", fmt_num(s.block_time),
+          "block_time >= warmup_max / " + fmt_num(kMaxPasses) + " = " +
+              fmt_num(s.warmup_max / kMaxPasses) + " (sampling.warmup_max = " +
+              fmt_num(s.warmup_max) + "; at most " + fmt_num(kMaxPasses) + " warm-up passes)");
+  if (!(s.sample_interval == 0 || (s.sample_interval >= s.block_time / kMaxSnapshots &&
+                                   s.sample_interval <= s.block_time / kTestSubBlocks)))
     k.bad("sampling.sample_interval", fmt_num(s.sample_interval),
-          "0 <= sample_interval < block_time = " + fmt_num(s.block_time) + " (0 = method default)");
+          "0 (method default) or block_time/" + fmt_num(kMaxSnapshots) + " = " +
+              fmt_num(s.block_time / kMaxSnapshots) + " <= sample_interval <= block_time/" +
+              std::to_string(kTestSubBlocks) + " = " + fmt_num(s.block_time / kTestSubBlocks));
 
   // At least kMinPerLayer particles per layer on average, else layer averages are noise.
   const std::int64_t nmin = static_cast<std::int64_t>(kMinPerLayer) * s.layers;
@@ -434,22 +450,24 @@ void check(const Case& c, const Checker& k) {
   checkN("dsmc", c.dsmc.N);
   checkN("edmd", c.edmd.N);
   checkN("lammps", c.lammps.N);
-  if (!(c.dsmc.cells_per_mfp > 0) || !std::isfinite(c.dsmc.cells_per_mfp))
-    k.bad("dsmc.cells_per_mfp", fmt_num(c.dsmc.cells_per_mfp), "cells_per_mfp > 0");
-  if (!(c.dsmc.dt_per_tcoll > 0 && c.dsmc.dt_per_tcoll <= 1))
-    k.bad("dsmc.dt_per_tcoll", fmt_num(c.dsmc.dt_per_tcoll), "0 < dt_per_tcoll <= 1");
-  if (!(c.edmd.aspect > 0) || !std::isfinite(c.edmd.aspect))
-    k.bad("edmd.aspect", fmt_num(c.edmd.aspect), "aspect > 0");
+  range("dsmc.cells_per_mfp", c.dsmc.cells_per_mfp, kMinCellsPerMfp, kMaxCellsPerMfp);
+  range("dsmc.dt_per_tcoll", c.dsmc.dt_per_tcoll, kMinDtPerTcoll, 1);
+  range("edmd.aspect", c.edmd.aspect, kMinAspect, kMaxAspect);
   if (!(c.edmd.t_c >= 0) || !std::isfinite(c.edmd.t_c))
     k.bad("edmd.t_c", fmt_num(c.edmd.t_c), "t_c >= 0 (finite; 0 = method default)");
-  if (!(c.lammps.contact_time >= 0) || !std::isfinite(c.lammps.contact_time))
-    k.bad("lammps.contact_time", fmt_num(c.lammps.contact_time),
-          "contact_time >= 0 (finite; 0 = method default)");
+  const double tc = c.lammps.contact_time;
+  if (!(tc == 0 || (tc >= kMinContactTime && tc <= kMaxContactTime)))
+    k.bad("lammps.contact_time", fmt_num(tc),
+          "0 (method default) or " + fmt_num(kMinContactTime) + " <= contact_time <= " +
+              fmt_num(kMaxContactTime));
   // LAMMPS's integrator needs 4 steps per contact at least (sim/lammps: the simulator refuses
   // fewer, after the set-up, with exit status 1).
-  if (!(c.lammps.steps_per_contact >= 4) || !std::isfinite(c.lammps.steps_per_contact))
-    k.bad("lammps.steps_per_contact", fmt_num(c.lammps.steps_per_contact),
-          "steps_per_contact >= 4 (finite)");
+  range("lammps.steps_per_contact", c.lammps.steps_per_contact, 4, kMaxStepsPerContact);
+  if (tc > 0 && s.block_time * c.lammps.steps_per_contact / tc > kMaxLammpsStepsPerBlock)
+    k.bad("lammps.contact_time", fmt_num(tc),
+          "contact_time >= block_time * steps_per_contact / " + fmt_num(kMaxLammpsStepsPerBlock) +
+              " = " + fmt_num(s.block_time * c.lammps.steps_per_contact / kMaxLammpsStepsPerBlock) +
+              " (at most " + fmt_num(kMaxLammpsStepsPerBlock) + " LAMMPS steps per block)");
 
   if (c.expected_class) k.in("expected_class", *c.expected_class, kClassNames);
   if (c.methods.empty()) k.bad("methods", "[]", "at least one of: " + join(method_names()));

@@ -19,6 +19,32 @@ inline constexpr int kMinPerLayer = 10;   // particles per sampling layer, at le
 inline constexpr int kMaxBlocks = 10000;  // sampling blocks, at most
 // Blocks × layers, at most: every block's profiles stay in memory (16 fields of 8 bytes: 1.3 GB).
 inline constexpr std::int64_t kMaxBlockLayers = 10000000;
+// ---- Limits from the simulators (cases/README.md, "Limits: what the simulators can run") ----
+// Every value check() accepts is one DSMC, EDMD and LAMMPS can run to its end; the reason for
+// each limit is in the README, one line each.
+inline constexpr double kMinTRatio = 1e-4, kMaxTRatio = 1e4;  // T+/T-
+inline constexpr double kMaxDU = 100;                         // |U+ - U-| in sqrt(2T-/m)
+inline constexpr double kMaxUMean = 100;                      // |U+ + U-|/2 in sqrt(2T-/m)
+inline constexpr double kMinH = 0.1, kMaxH = 1e4;             // mean free paths
+inline constexpr double kMinSolidFraction = 1e-4;
+inline constexpr double kMaxSolidFraction = 0.45;      // LAMMPS's lattice start
+inline constexpr double kMaxSolidFractionEdmd = 0.3;   // EDMD's random sequential insertion
+inline constexpr double kMaxWarmup = 1e6;              // warmup_max, time units
+inline constexpr double kMinBlockTime = 1e-3, kMaxBlockTime = 1e5;
+inline constexpr double kMaxPasses = 1e6;     // warmup_max / block_time: driver passes, at most
+inline constexpr double kMaxSnapshots = 1e4;  // block_time / sample_interval, at most
+// sample_interval <= block_time / kTestSubBlocks: each sub-block of a steady-state test
+// (sim::kSubBlocks in run_driver.hpp) spans one interval at least.
+inline constexpr int kTestSubBlocks = 8;
+inline constexpr double kMinCellsPerMfp = 1e-2, kMaxCellsPerMfp = 100;
+inline constexpr double kMinDtPerTcoll = 1e-3;
+inline constexpr double kMinAspect = 1e-2, kMaxAspect = 100;
+inline constexpr double kMinContactTime = 1e-6, kMaxContactTime = 1.0;  // 0 = method default
+inline constexpr double kMaxStepsPerContact = 1000;
+// LAMMPS steps in one block, at most (block_time * steps_per_contact / contact_time): one
+// `run N` of LAMMPS takes N < 2^31.
+inline constexpr double kMaxLammpsStepsPerBlock = 1e9;
+
 // A file the loader reads (case, preset, sweep, rule set) is text of at most this size.
 inline constexpr std::size_t kMaxFileBytes = 1u << 24;
 // The class names of SPEC §5 (theory::class_name spells them alike; cases does not depend on

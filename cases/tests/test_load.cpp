@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "granval/cases/library.hpp"
 #include "granval/cases/load.hpp"
@@ -151,13 +152,13 @@ TEST(CaseLoader, EveryRangeErrorByMessage) {
   } t[] = {
       {"d = 3", "d = 4", "cases/t.toml:6: physics.d = 4, expected d = 2 or d = 3"},
       {"T_ratio = 10.0", "T_ratio = 0",
-       "cases/t.toml:8: physics.T_ratio = 0, expected T_ratio > 0"},
-      {"T_ratio = 10.0", "T_ratio = -2", "physics.T_ratio = -2, expected T_ratio > 0"},
-      {"h = 15.0", "h = 0", "cases/t.toml:10: physics.h = 0, expected h > 0"},
-      {"h = 15.0", "h = -1", "physics.h = -1, expected h > 0"},
-      {"dU = 5.5", "dU = -1", "physics.dU = -1, expected dU >= 0"},
+       "cases/t.toml:8: physics.T_ratio = 0, expected 0.0001 <= T_ratio <= 10000 (T+/T-)"},
+      {"T_ratio = 10.0", "T_ratio = -2", "physics.T_ratio = -2, expected 0.0001 <= T_ratio"},
+      {"h = 15.0", "h = 0", "cases/t.toml:10: physics.h = 0, expected 0.1 <= h <= 10000"},
+      {"h = 15.0", "h = -1", "physics.h = -1, expected 0.1 <= h"},
+      {"dU = 5.5", "dU = -1", "physics.dU = -1, expected 0 <= dU <= 100"},
       {"h = 15.0", "h = 15.0\nsolid_fraction = 0.7",
-       "physics.solid_fraction = 0.7, expected 0 < solid_fraction < 0.5"},
+       "physics.solid_fraction = 0.7, expected 0.0001 <= solid_fraction <= 0.45"},
       {"h = 15.0", "h = 15.0\nwalls = false",
        "physics.dU = 5.5, expected dU = 0 when walls = false"},
       {"blocks = 16", "blocks = 1",
@@ -168,24 +169,24 @@ TEST(CaseLoader, EveryRangeErrorByMessage) {
        "sampling.blocks = 2000, expected blocks * layers <= 10000000"},
       {"N = 20000", "N = 9000000000000", "dsmc.N = 9000000000000, expected N <= 100000000"},
       {"blocks = 16", "blocks = 16\nwarmup_min = inf",
-       "sampling.warmup_min = inf, expected warmup_min >= 0 (finite)"},
+       "sampling.warmup_min = inf, expected 0 <= warmup_min <= 1e+06"},
       {"N = 20000", "N = 20000\n[edmd]\nt_c = inf", "edmd.t_c = inf, expected t_c >= 0 (finite"},
       {"N = 20000", "N = 20000\n[lammps]\ncontact_time = inf",
-       "lammps.contact_time = inf, expected contact_time >= 0 (finite"},
+       "lammps.contact_time = inf, expected 0 (method default) or 1e-06 <= contact_time <= 1"},
       {"N = 20000", "N = 20000\n[lammps]\nsteps_per_contact = 3",
-       "lammps.steps_per_contact = 3, expected steps_per_contact >= 4 (finite)"},
+       "lammps.steps_per_contact = 3, expected 4 <= steps_per_contact <= 1000"},
       {"layers = 25", "layers = 0", "sampling.layers = 0, expected 1 <= layers <= 10000"},
       {"blocks = 16", "blocks = 16\nblock_time = 0",
-       "sampling.block_time = 0, expected block_time > 0"},
+       "sampling.block_time = 0, expected 0.001 <= block_time <= 100000"},
       {"blocks = 16", "blocks = 16\nwarmup_min = 5\nwarmup_max = 4",
-       "sampling.warmup_max = 4, expected warmup_max >= warmup_min = 5"},
+       "sampling.warmup_max = 4, expected warmup_min = 5 <= warmup_max <= 1e+06"},
       {"N = 20000", "N = 100",
        "cases/t.toml:17: dsmc.N = 100, expected N >= 250 (10 particles per layer for "
        "sampling.layers = 25)"},
       {"N = 20000", "N = 20000\ndt_per_tcoll = 2",
-       "dsmc.dt_per_tcoll = 2, expected 0 < dt_per_tcoll <= 1"},
+       "dsmc.dt_per_tcoll = 2, expected 0.001 <= dt_per_tcoll <= 1"},
       {"N = 20000", "N = 20000\ncells_per_mfp = 0",
-       "dsmc.cells_per_mfp = 0, expected cells_per_mfp > 0"},
+       "dsmc.cells_per_mfp = 0, expected 0.01 <= cells_per_mfp <= 100"},
       {"expected_class = \"CTy\"", "expected_class = \"CTX\"",
        "cases/t.toml:2: expected_class = \"CTX\", expected one of: XTu, LTu, USF, CTu/XTy, LTy, "
        "CTy"},
@@ -232,6 +233,153 @@ TEST(CaseLoader, EveryRangeErrorByMessage) {
     else
       EXPECT_NE(e.find(c.msg), std::string::npos) << "got: " << e;
   }
+}
+
+// ---- Limits from the simulators (cases/README.md, "Limits: what the simulators can run") ----
+// Each limit: the values just inside are accepted, the one just outside is rejected with its
+// message. `from` is a line of kGood, `inside`/`outside` replace it.
+namespace {
+void expect_limit(const std::string& from, const std::vector<std::string>& inside,
+                  const std::string& outside, const std::string& msg) {
+  for (const auto& in : inside) {
+    SCOPED_TRACE(in);
+    EXPECT_EQ(error_of(replace(kGood, from, in)), "");
+  }
+  SCOPED_TRACE(outside);
+  const std::string e = error_of(replace(kGood, from, outside));
+  EXPECT_NE(e.find(msg), std::string::npos) << "got: " << e;
+}
+}  // namespace
+
+TEST(CaseLimits, TRatio) {
+  expect_limit("T_ratio = 10.0", {"T_ratio = 1e4", "T_ratio = 1e-4"}, "T_ratio = 10010",
+               "cases/t.toml:8: physics.T_ratio = 10010, expected 0.0001 <= T_ratio <= 10000");
+  expect_limit("T_ratio = 10.0", {}, "T_ratio = 9.9e-5", "physics.T_ratio = 9.9e-05, expected");
+  expect_limit("T_ratio = 10.0", {}, "T_ratio = 1e300", "physics.T_ratio = 1e+300, expected");
+}
+
+TEST(CaseLimits, DU) {
+  expect_limit("dU = 5.5", {"dU = 100", "dU = 0"}, "dU = 100.5",
+               "cases/t.toml:9: physics.dU = 100.5, expected 0 <= dU <= 100");
+}
+
+TEST(CaseLimits, UMean) {
+  expect_limit("dU = 5.5", {"dU = 5.5\nU_mean = 100", "dU = 5.5\nU_mean = -100"},
+               "dU = 5.5\nU_mean = -100.5",
+               "physics.U_mean = -100.5, expected -100 <= U_mean <= 100");
+}
+
+TEST(CaseLimits, H) {
+  expect_limit("h = 15.0", {"h = 0.1", "h = 1e4"}, "h = 1e5",
+               "cases/t.toml:10: physics.h = 100000, expected 0.1 <= h <= 10000");
+  expect_limit("h = 15.0", {}, "h = 0.099", "physics.h = 0.099, expected 0.1 <= h <= 10000");
+}
+
+TEST(CaseLimits, SolidFraction) {
+  expect_limit("h = 15.0", {"solid_fraction = 1e-4\nh = 15.0", "solid_fraction = 0.45\nh = 15.0"},
+               "solid_fraction = 9e-5\nh = 15.0",
+               "physics.solid_fraction = 9e-05, expected 0.0001 <= solid_fraction <= 0.45");
+  expect_limit("h = 15.0", {}, "solid_fraction = 0.46\nh = 15.0",
+               "physics.solid_fraction = 0.46, expected 0.0001 <= solid_fraction <= 0.45");
+}
+
+TEST(CaseLimits, SolidFractionWithEdmd) {
+  // EDMD's random sequential insertion: 0.3 at most, only when the case runs EDMD.
+  const std::string with = replace(kGood, "methods = [\"dsmc\"]", "methods = [\"dsmc\", \"edmd\"]");
+  EXPECT_EQ(error_of(replace(with, "h = 15.0", "h = 15.0\nsolid_fraction = 0.3")), "");
+  EXPECT_EQ(error_of(replace(kGood, "h = 15.0", "h = 15.0\nsolid_fraction = 0.4")), "");
+  const std::string e = error_of(replace(with, "h = 15.0", "h = 15.0\nsolid_fraction = 0.31"));
+  EXPECT_NE(e.find("cases/t.toml:11: physics.solid_fraction = 0.31, expected solid_fraction <= "
+                   "0.3 when methods include edmd"),
+            std::string::npos)
+      << e;
+}
+
+TEST(CaseLimits, Warmup) {
+  expect_limit("blocks = 16", {"blocks = 16\nwarmup_max = 1e6"}, "blocks = 16\nwarmup_max = 1.1e6",
+               "sampling.warmup_max = 1.1e+06, expected warmup_min = 200 <= warmup_max <= 1e+06");
+  expect_limit("blocks = 16", {"blocks = 16\nwarmup_min = 1e6\nwarmup_max = 1e6"},
+               "blocks = 16\nwarmup_min = 2e6\nwarmup_max = 2e6",
+               "sampling.warmup_min = 2e+06, expected 0 <= warmup_min <= 1e+06");
+}
+
+TEST(CaseLimits, BlockTime) {
+  expect_limit("blocks = 16",
+               {"blocks = 16\nblock_time = 1e5", "blocks = 16\nwarmup_min = 0\nwarmup_max = 1\n"
+                                                 "block_time = 1e-3"},
+               "blocks = 16\nblock_time = 1.1e5",
+               "sampling.block_time = 110000, expected 0.001 <= block_time <= 100000");
+  expect_limit("blocks = 16", {}, "blocks = 16\nwarmup_min = 0\nwarmup_max = 1\nblock_time = 9e-4",
+               "sampling.block_time = 0.0009, expected 0.001 <= block_time <= 100000");
+}
+
+TEST(CaseLimits, WarmupPasses) {
+  // warmup_max / block_time <= 1e6 passes of the driver (warmup_max = 2000 by default).
+  expect_limit("blocks = 16", {"blocks = 16\nblock_time = 2e-3"}, "blocks = 16\nblock_time = 1.9e-3",
+               "sampling.block_time = 0.0019, expected block_time >= warmup_max / 1e+06 = 0.002 "
+               "(sampling.warmup_max = 2000; at most 1e+06 warm-up passes)");
+}
+
+TEST(CaseLimits, SampleInterval) {
+  // 0, or block_time/1e4 ... block_time/8 (block_time = 50 by default).
+  expect_limit("blocks = 16",
+               {"blocks = 16\nsample_interval = 0", "blocks = 16\nsample_interval = 6.25",
+                "blocks = 16\nsample_interval = 0.005"},
+               "blocks = 16\nsample_interval = 6.3",
+               "sampling.sample_interval = 6.3, expected 0 (method default) or block_time/10000 = "
+               "0.005 <= sample_interval <= block_time/8 = 6.25");
+  expect_limit("blocks = 16", {}, "blocks = 16\nsample_interval = 0.0049",
+               "sampling.sample_interval = 0.0049, expected 0 (method default) or");
+  expect_limit("blocks = 16", {}, "blocks = 16\nsample_interval = 1e-9",
+               "sampling.sample_interval = 1e-09, expected 0 (method default) or");
+}
+
+TEST(CaseLimits, CellsPerMfp) {
+  expect_limit("N = 20000", {"N = 20000\ncells_per_mfp = 0.01", "N = 20000\ncells_per_mfp = 100"},
+               "N = 20000\ncells_per_mfp = 0.0099",
+               "dsmc.cells_per_mfp = 0.0099, expected 0.01 <= cells_per_mfp <= 100");
+  expect_limit("N = 20000", {}, "N = 20000\ncells_per_mfp = 101",
+               "dsmc.cells_per_mfp = 101, expected 0.01 <= cells_per_mfp <= 100");
+}
+
+TEST(CaseLimits, DtPerTcoll) {
+  expect_limit("N = 20000", {"N = 20000\ndt_per_tcoll = 1e-3", "N = 20000\ndt_per_tcoll = 1"},
+               "N = 20000\ndt_per_tcoll = 9e-4",
+               "dsmc.dt_per_tcoll = 0.0009, expected 0.001 <= dt_per_tcoll <= 1");
+}
+
+TEST(CaseLimits, Aspect) {
+  expect_limit("N = 20000", {"N = 20000\n[edmd]\naspect = 0.01", "N = 20000\n[edmd]\naspect = 100"},
+               "N = 20000\n[edmd]\naspect = 101",
+               "edmd.aspect = 101, expected 0.01 <= aspect <= 100");
+  expect_limit("N = 20000", {}, "N = 20000\n[edmd]\naspect = 0.0099",
+               "edmd.aspect = 0.0099, expected 0.01 <= aspect <= 100");
+}
+
+TEST(CaseLimits, ContactTime) {
+  expect_limit("N = 20000",
+               {"N = 20000\n[lammps]\ncontact_time = 0", "N = 20000\n[lammps]\ncontact_time = 1"},
+               "N = 20000\n[lammps]\ncontact_time = 1.1",
+               "lammps.contact_time = 1.1, expected 0 (method default) or 1e-06 <= contact_time "
+               "<= 1");
+  expect_limit("blocks = 16", {"blocks = 16\nblock_time = 1\n[lammps]\ncontact_time = 1e-6"},
+               "blocks = 16\nblock_time = 1\n[lammps]\ncontact_time = 9e-7",
+               "lammps.contact_time = 9e-07, expected 0 (method default) or 1e-06 <= ");
+}
+
+TEST(CaseLimits, StepsPerContact) {
+  expect_limit("N = 20000", {"N = 20000\n[lammps]\nsteps_per_contact = 1000"},
+               "N = 20000\n[lammps]\nsteps_per_contact = 1001",
+               "lammps.steps_per_contact = 1001, expected 4 <= steps_per_contact <= 1000");
+}
+
+TEST(CaseLimits, LammpsStepsPerBlock) {
+  // block_time * steps_per_contact / contact_time <= 1e9 (one LAMMPS `run N`: N < 2^31).
+  expect_limit("N = 20000",
+               {"N = 20000\n[lammps]\nsteps_per_contact = 1000\ncontact_time = 6e-5"},
+               "N = 20000\n[lammps]\nsteps_per_contact = 1000\ncontact_time = 4e-5",
+               "lammps.contact_time = 4e-05, expected contact_time >= block_time * "
+               "steps_per_contact / 1e+09 = 5e-05 (at most 1e+09 LAMMPS steps per block)");
 }
 
 TEST(CaseLoader, CrossCheckRuleNamesItsMethods) {

@@ -99,7 +99,7 @@ TEST(DsmcRepro, ParticleOverrideIsRangeCheckedByTheLoader) {
     s.run(c, quiet(1, 3000));
     FAIL() << "no throw";
   } catch (const granval::cases::CaseError& e) {
-    EXPECT_NE(std::string(e.what()).find("dsmc.dt_per_tcoll = 2, expected 0 < dt_per_tcoll <= 1"),
+    EXPECT_NE(std::string(e.what()).find("dsmc.dt_per_tcoll = 2, expected 0.001 <= dt_per_tcoll <= 1"),
               std::string::npos)
         << e.what();
   }
