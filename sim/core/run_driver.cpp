@@ -126,6 +126,7 @@ class Driver {
   // One segment of the method, with the progress line ticking; with `sample`, into sampler_.
   SegmentResult advance(double duration, Segment kind, bool sample) {
     const RunMethod::Tick tick = [this, kind] {
+      check_budget_in_pass();
       const double t = m_.time();
       const double total =
           (phase_ == Phase::sampling ? warmup_time_ : std::max(t, c_.sampling.warmup_min)) +
@@ -219,17 +220,36 @@ class Driver {
   }
 
   // The CPU budget is spent: sampling ends with the blocks there are, or the run fails.
-  void budget_spent() {
+  // at_boundary: between passes (a checkpoint may be written), else inside one (none).
+  void budget_spent(bool at_boundary = true) {
     const std::string budget = "CPU budget of " + format_g(opt_.max_cpu_s) + " s";
     if (phase_ == Phase::sampling && blocks_done_ >= 2) {
       end_sampling(budget + " reached after " + std::to_string(blocks_done_) + " blocks");
       return;
     }
-    if (!opt_.checkpoint_path.empty()) save();  // resumable with a larger budget
-    throw std::runtime_error(
-        s_.name + ": case " + c_.name + ": " + budget + " spent at t = " + format_g(m_.time()) +
-        " before " +
-        (phase_ == Phase::sampling ? "2 sampling blocks" : "steady state (" + last_verdict_ + ")"));
+    if (at_boundary && !opt_.checkpoint_path.empty()) save();  // resumable with a larger budget
+    std::string where;
+    if (phase_ == Phase::warmup)
+      where = "during the warm-up (sampling.warmup_min = " + format_g(c_.sampling.warmup_min) + ")";
+    else if (phase_ == Phase::test)
+      where = "before steady state (" + last_verdict_ + ")";
+    else
+      where = "before 2 sampling blocks";
+    throw std::runtime_error(s_.name + ": case " + c_.name + ": " + budget + " spent at t = " +
+                             format_g(m_.time()) + " " + where +
+                             (at_boundary ? "" : ", inside a segment (no checkpoint)"));
+  }
+
+  // The budget inside a pass (from the progress tick, at most every 0.1 s of wall time): a pass
+  // can take longer than the whole budget (one warm-up segment is block_time long). A sampling
+  // block after two whole ones is left to finish: the budget then ends sampling at its end.
+  void check_budget_in_pass() {
+    if (!(opt_.max_cpu_s > 0) || (phase_ == Phase::sampling && blocks_done_ >= 2)) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_budget_check_ < std::chrono::milliseconds(100)) return;
+    last_budget_check_ = now;
+    book_time();
+    if (cpu_s_ >= opt_.max_cpu_s) budget_spent(false);
   }
 
   [[noreturn]] void fail_unsteady() {
@@ -359,7 +379,7 @@ class Driver {
   int capacity_;  // blocks out_ holds: sampling.blocks, or max_blocks with a check
   Progress* prog_ = nullptr;
   double cpu0_ = 0;
-  std::chrono::steady_clock::time_point wall0_, last_ck_;
+  std::chrono::steady_clock::time_point wall0_, last_ck_, last_budget_check_;
   // Run state (checkpointed).
   Phase phase_ = Phase::warmup;
   int blocks_done_ = 0, tests_ = 0;

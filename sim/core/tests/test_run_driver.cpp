@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -325,4 +326,71 @@ TEST(DriverResume, BitIdenticalForEveryMethod) {
     o.resume = true;
     testkit::expect_identical(sim->run(c, o), full);
   }
+}
+
+namespace {
+
+// A method whose every segment burns `burn_s` of CPU, ticking as it goes (a pass longer than
+// the budget: T_ratio = 1e300 in DSMC makes one warm-up segment endless).
+class SlowToy final : public RunMethod {
+ public:
+  explicit SlowToy(double burn_s) : burn_s_(burn_s) {}
+  void start_fresh() override { t_ = 0; }
+  SegmentResult advance(double duration, Segment, LayerSampler*, const Tick& tick) override {
+    timespec t0{}, t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+    volatile double x = 0;
+    do {
+      for (int i = 0; i < 100000; ++i) x = x + 1e-9 * i;
+      tick();
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    } while (double(t.tv_sec - t0.tv_sec) + 1e-9 * double(t.tv_nsec - t0.tv_nsec) < burn_s_);
+    t_ += duration;
+    SegmentResult r;
+    r.duration = duration;
+    return r;
+  }
+  double time() const override { return t_; }
+  double collisions_per_particle() const override { return 0; }
+  void boundary() override {}
+  void end_block(int, const LayerProfiles&) override {}
+  void save(Checkpoint&) override { ++saves; }
+  void load(const Checkpoint&) override {}
+  std::string fingerprint() const override { return "slow"; }
+  void fill_meta(RunMeta&) const override {}
+  int saves = 0;
+
+ private:
+  double burn_s_;
+  double t_ = 0;
+};
+
+}  // namespace
+
+TEST(Driver, CpuBudgetStopsAPassOfTheWarmUp) {
+  // The budget is checked inside a pass, not only between passes: a warm-up segment of 3 s of
+  // CPU under a budget of 0.3 s fails within about 0.1 s of the budget, naming it and the
+  // phase, and writes no checkpoint (not at a boundary).
+  SlowToy slow(3.0);
+  RunOptions o = quiet(1);
+  o.max_cpu_s = 0.3;
+  o.checkpoint_path = tmp_path("driver_budget.ck");
+  std::filesystem::remove(o.checkpoint_path);
+  timespec t0{}, t1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  try {
+    MethodSetup s = method_setup("slow", toy_case(), 1.0, 30);
+    run_driver(toy_case(), o, s, slow);
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("slow: case toy: CPU budget of 0.3 s spent at t = 0 "
+                                         "during the warm-up (sampling.warmup_min = 2.5), inside "
+                                         "a segment (no checkpoint)"),
+              std::string::npos)
+        << e.what();
+  }
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+  EXPECT_LT(double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec), 1.5);
+  EXPECT_EQ(slow.saves, 0);
+  EXPECT_FALSE(std::filesystem::exists(o.checkpoint_path));
 }
