@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -453,6 +454,26 @@ void check(const Case& c, const Checker& k) {
   range("dsmc.cells_per_mfp", c.dsmc.cells_per_mfp, kMinCellsPerMfp, kMaxCellsPerMfp);
   range("dsmc.dt_per_tcoll", c.dsmc.dt_per_tcoll, kMinDtPerTcoll, 1);
   range("edmd.aspect", c.edmd.aspect, kMinAspect, kMaxAspect);
+  // EDMD's cell grid needs each periodic side of the box to hold 3 sigma. N particles at the
+  // mean density fill the cross-section A = N sqrt(2) pi sigma^2 / h (d = 3; sigma cancels):
+  // the short side sqrt(A / max(aspect, 1/aspect)) >= 3 sigma; for d = 2, Lx = 2 sqrt(2) N sigma / h.
+  if (edmd && ph.d == 3) {
+    const double r = std::numbers::sqrt2 * std::numbers::pi * static_cast<double>(c.edmd.N) /
+                     (9.0 * ph.h);
+    if (r < 1)
+      k.bad("edmd.N", std::to_string(c.edmd.N),
+            "N >= 9 h / (sqrt(2) pi) = " + fmt_num(9.0 * ph.h / (std::numbers::sqrt2 * std::numbers::pi)) +
+                " (physics.h = " + fmt_num(ph.h) + "; the EDMD box's periodic sides hold 3 sigma)");
+    if (c.edmd.aspect > r || c.edmd.aspect < 1 / r)
+      k.bad("edmd.aspect", fmt_num(c.edmd.aspect),
+            fmt_num(1 / r) + " <= aspect <= sqrt(2) pi N / (9 h) = " + fmt_num(r) +
+                " (edmd.N = " + std::to_string(c.edmd.N) + ", physics.h = " + fmt_num(ph.h) +
+                "; the EDMD box's periodic sides hold 3 sigma)");
+  }
+  if (edmd && ph.d == 2 && 2.0 * std::numbers::sqrt2 * static_cast<double>(c.edmd.N) < 3.0 * ph.h)
+    k.bad("edmd.N", std::to_string(c.edmd.N),
+          "N >= 3 h / (2 sqrt(2)) = " + fmt_num(3.0 * ph.h / (2.0 * std::numbers::sqrt2)) +
+              " (physics.h = " + fmt_num(ph.h) + "; the EDMD box's periodic side holds 3 sigma)");
   if (!(c.edmd.t_c >= 0) || !std::isfinite(c.edmd.t_c))
     k.bad("edmd.t_c", fmt_num(c.edmd.t_c), "t_c >= 0 (finite; 0 = method default)");
   const double tc = c.lammps.contact_time;

@@ -356,6 +356,25 @@ TEST(CaseLimits, Aspect) {
                "edmd.aspect = 0.0099, expected 0.01 <= aspect <= 100");
 }
 
+TEST(CaseLimits, AspectForEdmdBox) {
+  // With EDMD, the short periodic side of its box holds 3 sigma: aspect <= sqrt(2) pi N / (9 h)
+  // (and >= its inverse); N = 2000, h = 15: 65.8 (aspect = 100 failed in the simulator).
+  std::string with = replace(kGood, "methods = [\"dsmc\"]", "methods = [\"dsmc\", \"edmd\"]");
+  with = replace(with, "N = 20000", "N = 20000\n[edmd]\nN = 2000");
+  EXPECT_EQ(error_of(replace(with, "[edmd]\nN = 2000", "[edmd]\nN = 2000\naspect = 65")), "");
+  EXPECT_EQ(error_of(replace(with, "[edmd]\nN = 2000", "[edmd]\nN = 2000\naspect = 0.0155")), "");
+  EXPECT_EQ(error_of(replace(kGood, "N = 20000", "N = 20000\n[edmd]\nN = 2000\naspect = 100")), "");
+  std::string e = error_of(replace(with, "[edmd]\nN = 2000", "[edmd]\nN = 2000\naspect = 66"));
+  EXPECT_NE(e.find("edmd.aspect = 66, expected 0.0151928 <= aspect <= sqrt(2) pi N / (9 h) = "
+                   "65.8205 (edmd.N = 2000, physics.h = 15; the EDMD box's periodic sides hold 3 "
+                   "sigma)"),
+            std::string::npos)
+      << e;
+  e = error_of(replace(replace(with, "[edmd]\nN = 2000", "[edmd]\nN = 300"), "h = 15.0", "h = 200"));
+  EXPECT_NE(e.find("edmd.N = 300, expected N >= 9 h / (sqrt(2) pi) = 405.142"), std::string::npos)
+      << e;
+}
+
 TEST(CaseLimits, ContactTime) {
   expect_limit("N = 20000",
                {"N = 20000\n[lammps]\ncontact_time = 0", "N = 20000\n[lammps]\ncontact_time = 1"},
