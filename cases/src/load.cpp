@@ -456,13 +456,15 @@ void check(const Case& c, const Checker& k) {
   range("edmd.aspect", c.edmd.aspect, kMinAspect, kMaxAspect);
   // EDMD's cell grid needs each periodic side of the box to hold 3 sigma. N particles at the
   // mean density fill the cross-section A = N sqrt(2) pi sigma^2 / h (d = 3; sigma cancels):
-  // the short side sqrt(A / max(aspect, 1/aspect)) >= 3 sigma; for d = 2, Lx = 2 sqrt(2) N sigma / h.
+  // the short side sqrt(A / max(aspect, 1/aspect)) >= 3 sigma; for d = 2, the side
+  // Lx = 2 sqrt(2) N sigma / h >= 3 sigma.
   if (edmd && ph.d == 3) {
-    const double r = std::numbers::sqrt2 * std::numbers::pi * static_cast<double>(c.edmd.N) /
-                     (9.0 * ph.h);
+    const double r =
+        std::numbers::sqrt2 * std::numbers::pi * static_cast<double>(c.edmd.N) / (9.0 * ph.h);
     if (r < 1)
       k.bad("edmd.N", std::to_string(c.edmd.N),
-            "N >= 9 h / (sqrt(2) pi) = " + fmt_num(9.0 * ph.h / (std::numbers::sqrt2 * std::numbers::pi)) +
+            "N >= 9 h / (sqrt(2) pi) = " +
+                fmt_num(9.0 * ph.h / (std::numbers::sqrt2 * std::numbers::pi)) +
                 " (physics.h = " + fmt_num(ph.h) + "; the EDMD box's periodic sides hold 3 sigma)");
     if (c.edmd.aspect > r || c.edmd.aspect < 1 / r)
       k.bad("edmd.aspect", fmt_num(c.edmd.aspect),
@@ -479,8 +481,8 @@ void check(const Case& c, const Checker& k) {
   const double tc = c.lammps.contact_time;
   if (!(tc == 0 || (tc >= kMinContactTime && tc <= kMaxContactTime)))
     k.bad("lammps.contact_time", fmt_num(tc),
-          "0 (method default) or " + fmt_num(kMinContactTime) + " <= contact_time <= " +
-              fmt_num(kMaxContactTime));
+          "0 (method default) or " + fmt_num(kMinContactTime) +
+              " <= contact_time <= " + fmt_num(kMaxContactTime));
   // LAMMPS's integrator needs 4 steps per contact at least (sim/lammps: the simulator refuses
   // fewer, after the set-up, with exit status 1).
   range("lammps.steps_per_contact", c.lammps.steps_per_contact, 4, kMaxStepsPerContact);

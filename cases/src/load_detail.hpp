@@ -27,9 +27,9 @@ inline constexpr double kMaxDU = 100;                         // |U+ - U-| in sq
 inline constexpr double kMaxUMean = 100;                      // |U+ + U-|/2 in sqrt(2T-/m)
 inline constexpr double kMinH = 0.1, kMaxH = 1e4;             // mean free paths
 inline constexpr double kMinSolidFraction = 1e-4;
-inline constexpr double kMaxSolidFraction = 0.45;      // LAMMPS's lattice start
-inline constexpr double kMaxSolidFractionEdmd = 0.3;   // EDMD's random sequential insertion
-inline constexpr double kMaxWarmup = 1e6;              // warmup_max, time units
+inline constexpr double kMaxSolidFraction = 0.45;     // LAMMPS's lattice start
+inline constexpr double kMaxSolidFractionEdmd = 0.3;  // EDMD's random sequential insertion
+inline constexpr double kMaxWarmup = 1e6;             // warmup_max, time units
 inline constexpr double kMinBlockTime = 1e-3, kMaxBlockTime = 1e5;
 inline constexpr double kMaxPasses = 1e6;     // warmup_max / block_time: driver passes, at most
 inline constexpr double kMaxSnapshots = 1e4;  // block_time / sample_interval, at most

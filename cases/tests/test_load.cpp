@@ -305,8 +305,9 @@ TEST(CaseLimits, Warmup) {
 
 TEST(CaseLimits, BlockTime) {
   expect_limit("blocks = 16",
-               {"blocks = 16\nblock_time = 1e5", "blocks = 16\nwarmup_min = 0\nwarmup_max = 1\n"
-                                                 "block_time = 1e-3"},
+               {"blocks = 16\nblock_time = 1e5",
+                "blocks = 16\nwarmup_min = 0\nwarmup_max = 1\n"
+                "block_time = 1e-3"},
                "blocks = 16\nblock_time = 1.1e5",
                "sampling.block_time = 110000, expected 0.001 <= block_time <= 100000");
   expect_limit("blocks = 16", {}, "blocks = 16\nwarmup_min = 0\nwarmup_max = 1\nblock_time = 9e-4",
@@ -315,7 +316,8 @@ TEST(CaseLimits, BlockTime) {
 
 TEST(CaseLimits, WarmupPasses) {
   // warmup_max / block_time <= 1e6 passes of the driver (warmup_max = 2000 by default).
-  expect_limit("blocks = 16", {"blocks = 16\nblock_time = 2e-3"}, "blocks = 16\nblock_time = 1.9e-3",
+  expect_limit("blocks = 16", {"blocks = 16\nblock_time = 2e-3"},
+               "blocks = 16\nblock_time = 1.9e-3",
                "sampling.block_time = 0.0019, expected block_time >= warmup_max / 1e+06 = 0.002 "
                "(sampling.warmup_max = 2000; at most 1e+06 warm-up passes)");
 }
@@ -370,7 +372,8 @@ TEST(CaseLimits, AspectForEdmdBox) {
                    "sigma)"),
             std::string::npos)
       << e;
-  e = error_of(replace(replace(with, "[edmd]\nN = 2000", "[edmd]\nN = 300"), "h = 15.0", "h = 200"));
+  e = error_of(
+      replace(replace(with, "[edmd]\nN = 2000", "[edmd]\nN = 300"), "h = 15.0", "h = 200"));
   EXPECT_NE(e.find("edmd.N = 300, expected N >= 9 h / (sqrt(2) pi) = 405.142"), std::string::npos)
       << e;
 }
@@ -394,8 +397,7 @@ TEST(CaseLimits, StepsPerContact) {
 
 TEST(CaseLimits, LammpsStepsPerBlock) {
   // block_time * steps_per_contact / contact_time <= 1e9 (one LAMMPS `run N`: N < 2^31).
-  expect_limit("N = 20000",
-               {"N = 20000\n[lammps]\nsteps_per_contact = 1000\ncontact_time = 6e-5"},
+  expect_limit("N = 20000", {"N = 20000\n[lammps]\nsteps_per_contact = 1000\ncontact_time = 6e-5"},
                "N = 20000\n[lammps]\nsteps_per_contact = 1000\ncontact_time = 4e-5",
                "lammps.contact_time = 4e-05, expected contact_time >= block_time * "
                "steps_per_contact / 1e+09 = 5e-05 (at most 1e+09 LAMMPS steps per block)");

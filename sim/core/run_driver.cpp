@@ -235,8 +235,8 @@ class Driver {
       where = "before steady state (" + last_verdict_ + ")";
     else
       where = "before 2 sampling blocks";
-    throw std::runtime_error(s_.name + ": case " + c_.name + ": " + budget + " spent at t = " +
-                             format_g(m_.time()) + " " + where +
+    throw std::runtime_error(s_.name + ": case " + c_.name + ": " + budget +
+                             " spent at t = " + format_g(m_.time()) + " " + where +
                              (at_boundary ? "" : ", inside a segment (no checkpoint)"));
   }
 
