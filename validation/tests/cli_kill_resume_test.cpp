@@ -16,9 +16,12 @@
 #include <thread>
 #include <vector>
 
+#include "cli_util.hpp"
+
 #include "granval/sim/h5io.hpp"
 
 namespace fs = std::filesystem;
+using cli_test::spawn;
 
 namespace {
 
@@ -46,21 +49,6 @@ std::vector<std::string> run_args(const std::string& out, const std::string& ck,
                                 ck};
   if (resume) a.push_back("--resume");
   return a;
-}
-
-// Starts the command with stdout and stderr to /dev/null; returns its pid.
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
 }
 
 // Waits up to `after` for the child; kills it with SIGKILL if it is still running. Returns the

@@ -15,7 +15,10 @@
 #include <thread>
 #include <vector>
 
+#include "cli_util.hpp"
+
 namespace fs = std::filesystem;
+using cli_test::spawn;
 
 namespace {
 
@@ -39,20 +42,6 @@ void make_library(const fs::path& lib) {
               "warmup_min = 20.0\nwarmup_max = 1000.0\n[dsmc]\nN = 4000\n"
               "[[rules]]\nquantity = \"Pyy_uniform\"\nreference = \"exact\"\nn_sigma = 3.0\n"
               "source = \"test\"\n");
-}
-
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
 }
 
 int wait_exit(pid_t pid) {
