@@ -1,5 +1,6 @@
 #include "granval/sim/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -19,6 +20,13 @@ double sigma_for_solid_fraction(int d, double phi) {
   if (d == 3) return 6.0 * std::numbers::sqrt2 * phi;
   if (d == 2) return 8.0 * std::numbers::sqrt2 * phi / std::numbers::pi;
   throw std::invalid_argument("d must be 2 or 3");
+}
+
+double lammps_contact_time(const cases::Case& c) {
+  if (c.lammps.contact_time > 0.0) return c.lammps.contact_time;
+  const Geometry g = make_geometry(c.physics, 1.0);
+  return 0.02 * sigma_for_solid_fraction(c.physics.d, c.physics.solid_fraction) /
+         std::sqrt(std::max(g.T_lo, g.T_hi));
 }
 
 Geometry make_geometry(const cases::Physics& p, double sigma) {

@@ -20,12 +20,6 @@ struct Contact {
 };
 Contact hooke_contact(double alpha, double t_c, double m = 1.0);
 
-// Default contact duration in units of σ sqrt(m/T_max), T_max the hotter wall's temperature,
-// used when a case gives lammps.contact_time = 0. Measured soft-sphere error (README.md): the
-// cooling rate of a homogeneous gas falls short of its t_c → 0 value by ≈ 0.6 t_c sqrt(T/m)/σ,
-// so 0.02 costs ≈ 1.2% at the hottest wall and less elsewhere.
-inline constexpr double kDefaultContactTimeSigma = 0.02;
-
 // Restitution measured by LAMMPS itself: two spheres (σ = 1, m = 1) approach head-on at
 // relative speed g and separate; returns the ratio of relative speeds after/before.
 // dt = t_c / steps_per_contact; the surfaces first touch a fraction `phase` ∈ [0, 1) into a

@@ -63,15 +63,12 @@ class Method final : public RunMethod {
                                " exceeds LAMMPS's int atom count");
     sigma_ = sigma_for_solid_fraction(ph.d, ph.solid_fraction);
     setup_ = method_setup("lammps", c, sigma_, N_);
-    const Geometry& g = setup_.geometry;
     // Cross-section (Lx = Lz for d = 3, Lx for d = 2) such that N particles give n̄ in the slab;
     // `area` is the wall's area (its length for d = 2).
     L_ = ph.d == 3 ? std::sqrt(setup_.area) : setup_.area;
     // Default contact time: a fixed fraction of σ/sqrt(T_max/m), the crossing time of a thermal
     // particle at the hotter wall, since the soft-sphere error grows as t_c sqrt(T/m)/σ.
-    t_c_ = c.lammps.contact_time > 0.0
-               ? c.lammps.contact_time
-               : kDefaultContactTimeSigma * sigma_ / std::sqrt(std::max(g.T_lo, g.T_hi));
+    t_c_ = lammps_contact_time(c);
     dt_ = t_c_ / c.lammps.steps_per_contact;
     // Schedules (steps): virial every s_c (≈ t_c/2, so each contact is seen about twice) while
     // sampling, contact census every s_n = 4 s_c (≈ 2 t_c, see census_weight_) in every phase,

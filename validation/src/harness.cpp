@@ -27,12 +27,6 @@ namespace granval::validation {
 namespace fs = std::filesystem;
 using cases::Method;
 
-namespace {
-std::int64_t run_particles(const RunRecord& r) {
-  return r.method == Method::dsmc ? r.c.dsmc.N : r.method == Method::edmd ? r.c.edmd.N : r.c.lammps.N;
-}
-}  // namespace
-
 int exit_status(const ValidationReport& r) {
   int judged = 0, skipped = 0;
   bool failed = false;
@@ -199,7 +193,7 @@ void Harness::estimate(Plan& plan) const {
                           (m.measured ? m.measured->warmup_time + m.measured->sampled_time : 0.0);
         if (m.cost.cpu_s > 0 && pt > 0) {
           const double T = m.measured->warmup_time + r.c.sampling.blocks * r.c.sampling.block_time;
-          r.estimate_cpu_s = m.cost.cpu_s / pt * static_cast<double>(run_particles(r)) * T;
+          r.estimate_cpu_s = m.cost.cpu_s / pt * static_cast<double>(cases::particles(r.c, r.method)) * T;
           r.estimate_from = "previous run";
           continue;
         }

@@ -62,9 +62,7 @@ double expected_sim_time(const cases::Case& c) {
 }
 
 double estimate_cpu(const TradeModel& m, const cases::Case& c, cases::Method method) {
-  const double N = static_cast<double>(method == cases::Method::dsmc   ? c.dsmc.N
-                                       : method == cases::Method::edmd ? c.edmd.N
-                                                                       : c.lammps.N);
+  const double N = static_cast<double>(cases::particles(c, method));
   double f = 1.0;
   for (const TradeModel::Knob& k : m.knobs) {
     const double v = knob_value(c, k.key);

@@ -30,23 +30,9 @@ using cases::Quantity;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// LAMMPS's default contact time, 0.02 σ/sqrt(T_max) (sim/lammps: kDefaultContactTimeSigma).
-constexpr double kLammpsContactSigma = 0.02;
 
 std::string method_key(Method m) {
   return std::string(cases::name(m));
-}
-
-std::int64_t case_N(Method m, const cases::Case& c) {
-  switch (m) {
-    case Method::dsmc:
-      return c.dsmc.N;
-    case Method::edmd:
-      return c.edmd.N;
-    case Method::lammps:
-      return c.lammps.N;
-  }
-  return 0;
 }
 
 std::vector<double> sorted(std::vector<double> v) {
@@ -149,12 +135,7 @@ std::vector<TradeKnob> default_knobs(Method m, const cases::Case& c, std::int64_
       break;
     }
     case Method::lammps: {
-      const double phi = c.physics.solid_fraction;
-      const double tc =
-          c.lammps.contact_time > 0
-              ? c.lammps.contact_time
-              : kLammpsContactSigma * sim::sigma_for_solid_fraction(c.physics.d, phi) /
-                    std::sqrt(std::max(1.0, c.physics.T_ratio));
+      const double tc = sim::lammps_contact_time(c);
       k.push_back(knob("lammps.contact_time", {tc / 2, tc * 2}, tc, false, "t_c", 1));
       k.push_back(N_knob());
       break;
@@ -211,7 +192,7 @@ TradeStudy run_tradeoff(const TradeOptions& o) {
   s.case_name = base.name;
   s.method = method_key(o.method);
   s.alpha = base.physics.alpha;
-  s.N_ref = o.N_ref > 0 ? o.N_ref : case_N(o.method, base);
+  s.N_ref = o.N_ref > 0 ? o.N_ref : cases::particles(base, o.method);
   s.seeds = o.seeds;
   for (const std::string& x : o.settings) s.settings_text += (s.settings_text.empty() ? "" : " ") + x;
   s.knobs = o.knobs.empty() ? default_knobs(o.method, base, s.N_ref) : o.knobs;

@@ -55,10 +55,7 @@ int run_tradeoff_cmd(const TradeArgs& a, const std::string& command) {
   o.jobs = a.jobs;
   o.progress = !a.quiet;
   const cases::Case c = cases::load_case(a.case_path, a.settings);
-  const std::int64_t N_ref =
-      a.N > 0 ? a.N
-              : (*m == cases::Method::dsmc ? c.dsmc.N
-                                           : *m == cases::Method::edmd ? c.edmd.N : c.lammps.N);
+  const std::int64_t N_ref = a.N > 0 ? a.N : cases::particles(c, *m);
   try {
     for (const std::string& v : a.vary) o.knobs.push_back(validation::parse_knob(v, *m, c, N_ref));
   } catch (const std::invalid_argument& e) {

@@ -28,6 +28,11 @@ double n_sigma_for_unit_mfp(int d);
 // Diameter (in λ̄) of particles at solid fraction phi when λ̄ = 1: σ = 6√2 φ (d = 3),
 // σ = 8√2 φ / π (d = 2).
 double sigma_for_solid_fraction(int d, double phi);
+// The contact time LAMMPS runs case c with: lammps.contact_time, or when that is 0 the default
+// 0.02 σ sqrt(m/T_max) (σ from the solid fraction, T_max the hotter wall). Measured soft-sphere
+// error (sim/lammps/README.md): the cooling rate of a homogeneous gas falls short of its t_c → 0
+// value by ≈ 0.6 t_c sqrt(T/m)/σ, so 0.02 costs ≈ 1.2% at the hottest wall and less elsewhere.
+double lammps_contact_time(const cases::Case& c);
 // Geometry of a case with particle diameter sigma (DSMC: any, e.g. 1; MD: from the solid
 // fraction). n_mean follows from λ̄ = 1.
 Geometry make_geometry(const cases::Physics& p, double sigma);
