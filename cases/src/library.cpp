@@ -46,7 +46,7 @@ std::vector<Preset> load_presets(const std::string& path) {
   if (root.empty()) throw CaseError(path + ": no presets, expected at least one [<preset>] table");
   const std::vector<std::string> keys = {"description",      "cases",        "sweeps",    "methods",
                                          "extra_runs",       "N_scale",      "N_min",     "blocks",
-                                         "block_time_scale", "warmup_scale", "budget_min"};
+                                         "block_time_scale", "warmup_scale", "budget_min", "accuracy"};
   std::vector<Preset> out;
   for (auto&& [k, v] : root) {
     const std::string name(k.str());
@@ -69,7 +69,12 @@ std::vector<Preset> load_presets(const std::string& path) {
     r.read(*t, name, "block_time_scale", p.block_time_scale);
     r.read(*t, name, "warmup_scale", p.warmup_scale);
     r.read(*t, name, "budget_min", p.budget_min);
+    std::string accuracy = "fixed";
+    r.read(*t, name, "accuracy", accuracy);
+    p.accuracy_from_rules = accuracy == "rules";
     const detail::Checker c{path, &r.lines};
+    if (accuracy != "fixed" && accuracy != "rules")
+      c.bad(name + ".accuracy", "\"" + accuracy + "\"", "\"fixed\" or \"rules\"");
     if (!(p.N_scale > 0) || !std::isfinite(p.N_scale))
       c.bad(name + ".N_scale", detail::fmt_num(p.N_scale), "N_scale > 0");
     if (p.N_min < 0 || p.N_min > kMaxParticles)

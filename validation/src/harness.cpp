@@ -123,6 +123,32 @@ Plan Harness::plan() const {
       plan.runs.push_back(std::move(r));
     }
   }
+  if (preset.accuracy_from_rules) {
+    std::optional<TradeModel> models[cases::kMethodCount];
+    for (Method m : {Method::dsmc, Method::edmd, Method::lammps})
+      if (!o_.trade_models_dir.empty())
+        models[static_cast<int>(m)] = load_trade_model(o_.trade_models_dir, m);
+    std::vector<RunRecord> read;
+    for (RunRecord& r : plan.runs) {
+      std::vector<const cases::Sweep*> in;
+      for (const cases::Sweep& sw : plan.sweeps)
+        if (std::find(sw.members.begin(), sw.members.end(), r.c.name) != sw.members.end() ||
+            std::any_of(sw.grid_cases.begin(), sw.grid_cases.end(),
+                        [&](const cases::Case& g) { return g.name == r.c.name; }))
+          in.push_back(&sw);
+      std::vector<std::string> free;  // rules that read the run but need nothing of it
+      r.needs = needs_of(r.c, r.method, preset.name, in, o_.rules, &free);
+      if (r.needs.empty() && free.empty()) {
+        plan.unread.push_back(r.key());  // no selected rule reads it: not simulated
+        continue;
+      }
+      const auto& model = models[static_cast<int>(r.method)];
+      r.accuracy = plan_accuracy(r.c, r.method, r.needs, model ? &*model : nullptr, preset.N_min);
+      cases::set_particles(r.c, r.method, r.accuracy->N);
+      read.push_back(std::move(r));
+    }
+    plan.runs = std::move(read);
+  }
   if (plan.runs.empty())
     throw cases::CaseError("no case selected (preset " + preset.name +
                            (o_.cases_glob.empty() ? "" : ", --cases " + o_.cases_glob) +
@@ -161,6 +187,10 @@ void Harness::execute_one(RunRecord& r) const {
       sim::RunOptions ro;
       ro.seed = r.seed;
       ro.progress = o_.progress && o_.jobs == 1;
+      if (r.accuracy) {
+        ro.check = [needs = r.needs](const sim::LayerProfiles& p) { return check_needs(p, needs); };
+        ro.max_blocks = r.accuracy->max_blocks;
+      }
       r.profiles = sim::make_simulator(cases::name(r.method))->run(r.c, ro);
       fs::create_directories(o_.runs_dir);
       sim::write_profiles(h5, *r.profiles);
@@ -174,6 +204,13 @@ void Harness::execute_one(RunRecord& r) const {
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+namespace {
+// The blocks a run is expected to sample: the preset's, or its accuracy plan's expectation.
+int planned_blocks(const RunRecord& r) {
+  return r.accuracy ? r.accuracy->expected_blocks : r.c.sampling.blocks;
+}
+}  // namespace
 
 void Harness::estimate(Plan& plan) const {
   std::map<cases::Method, std::optional<TradeModel>> models;
@@ -192,7 +229,7 @@ void Harness::estimate(Plan& plan) const {
         const double pt = static_cast<double>(m.cost.particles) *
                           (m.measured ? m.measured->warmup_time + m.measured->sampled_time : 0.0);
         if (m.cost.cpu_s > 0 && pt > 0) {
-          const double T = m.measured->warmup_time + r.c.sampling.blocks * r.c.sampling.block_time;
+          const double T = m.measured->warmup_time + planned_blocks(r) * r.c.sampling.block_time;
           r.estimate_cpu_s = m.cost.cpu_s / pt * static_cast<double>(cases::particles(r.c, r.method)) * T;
           r.estimate_from = "previous run";
           continue;
@@ -204,7 +241,9 @@ void Harness::estimate(Plan& plan) const {
     if (!models.count(r.method) && !o_.trade_models_dir.empty())
       models[r.method] = load_trade_model(o_.trade_models_dir, r.method);
     if (models[r.method]) {
-      r.estimate_cpu_s = estimate_cpu(*models[r.method], r.c, r.method);
+      cases::Case planned = r.c;
+      planned.sampling.blocks = planned_blocks(r);
+      r.estimate_cpu_s = estimate_cpu(*models[r.method], planned, r.method);
       r.estimate_from = "trade model " + fs::path(models[r.method]->source).filename().string();
     }
   }

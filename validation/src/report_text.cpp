@@ -151,10 +151,22 @@ std::string markdown_report(const ValidationReport& r, const std::vector<std::st
     const Measured* m = measured_of(c);
     o << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} |\n",
                      c.c.name, cases::name(c.method), cases::particles(c.c, c.method),
-                     c.c.sampling.blocks, c.c.expected_class.value_or("–"), class_of(c),
+                     m ? m->blocks : c.c.sampling.blocks, c.c.expected_class.value_or("–"),
+                     class_of(c),
                      m ? pm(m->a) : "–", m ? pm(m->gamma) : "–", m ? pm(m->Phi) : "–",
                      m ? pm(m->dT) : "–", m ? pm(m->K) : "–",
                      c.measurement ? c.measurement->cost.cpu_s : 0.0);
+  }
+  if (std::any_of(r.runs.begin(), r.runs.end(), [](const RunRecord& c) { return c.accuracy; })) {
+    o << "\n## Accuracy from the rules\n\nEach run's particle number and sampling, from the "
+         "rules that read it (validation/README.md, \"Accuracy from the rules\"), and why its "
+         "sampling ended.\n\n| case | method | plan | sampling ended |\n|---|---|---|---|\n";
+    for (const auto& c : r.runs)
+      if (c.accuracy) {
+        const Measured* m = measured_of(c);
+        o << fmt::format("| {} | {} | {} | {} |\n", c.c.name, cases::name(c.method),
+                         c.accuracy->summary, m ? m->stop : (c.error.empty() ? "–" : c.error));
+      }
   }
   o << "\n## Transport coefficients (Grad convention)\n\n| case | method | η* | λ* | φ* | θ_x | "
        "θ_y |\n|---|---|---|---|---|---|---|\n";

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "granval/validation/measurement.hpp"
+#include "granval/validation/needs.hpp"
 
 namespace granval::validation {
 
@@ -49,28 +50,10 @@ std::vector<TargetResult> target_results(const Measured& m, const std::vector<Ta
 
 sim::RunOptions::SamplingCheck check_targets(const sim::LayerProfiles& so_far,
                                              const std::vector<Target>& targets) {
-  sim::RunOptions::SamplingCheck c;
-  MeasureOptions opt;
-  opt.degree_scan = false;  // errors only
-  Measured m;
-  try {
-    m = measure(so_far, opt);
-  } catch (const std::invalid_argument& e) {
-    c.note = std::string("not measurable yet: ") + e.what();
-    return c;
-  }
-  c.enough = true;
-  double worst = 0;  // max (σ/target)²
-  for (const TargetResult& r : target_results(m, targets)) {
-    c.enough = c.enough && r.met;
-    worst = std::max(worst,
-                     std::isfinite(r.reached) ? std::pow(r.reached / r.target.err, 2) : INFINITY);
-    c.note +=
-        fmt::format("{}σ_{} {:.2g} {} {:.2g}", c.note.empty() ? "" : ", ",
-                    cases::name(r.target.quantity), r.reached, r.met ? "<=" : ">", r.target.err);
-  }
-  c.fraction = std::isfinite(worst) && worst > 0 ? std::min(1.0, 1.0 / worst) : 0.0;
-  return c;
+  std::vector<Need> needs;
+  for (const Target& t : targets)
+    needs.push_back({Need::Kind::error, t.quantity, 1.0, t.err, 0.0, "--target"});
+  return check_needs(so_far, needs);
 }
 
 }  // namespace granval::validation

@@ -42,7 +42,32 @@ std::optional<TradeModel> load_trade_model(const std::string& dir, cases::Method
         throw std::runtime_error(path + ": a knob needs key and ref > 0");
       m.knobs.push_back(kn);
     }
+  if (const toml::array* qs = t["quantities"].as_array())
+    for (const toml::node& n : *qs) {
+      const toml::table* q = n.as_table();
+      if (!q) throw std::runtime_error(path + ": [[quantities]] entries must be tables");
+      TradeModel::Quantity mq{(*q)["name"].value_or(std::string()), (*q)["noise"].value_or(0.0),
+                              (*q)["extrapolated"].value_or(0.0)};
+      if (const toml::array* bias = (*q)["bias"].as_array())
+        for (const toml::node& b : *bias) {
+          const toml::table* bt = b.as_table();
+          const std::string knob = bt ? (*bt)["knob"].value_or(std::string()) : "";
+          if (knob.size() > 2 && knob.compare(knob.size() - 2, 2, ".N") == 0 &&
+              (*bt)["power"].value_or(0.0) == 1.0) {
+            mq.has_N = true;
+            mq.c_N = (*bt)["c"].value_or(0.0);
+            mq.c_N_err = (*bt)["err"].value_or(0.0);
+          }
+        }
+      m.quantities.push_back(mq);
+    }
   return m;
+}
+
+const TradeModel::Quantity* TradeModel::quantity(std::string_view name) const {
+  for (const Quantity& q : quantities)
+    if (q.name == name) return &q;
+  return nullptr;
 }
 
 double knob_value(const cases::Case& c, const std::string& key) {

@@ -182,10 +182,17 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
                sch.unknown ? fmt::format(" ({} without an estimate)", sch.unknown).c_str() : "");
   // Each run when there are few; else how many runs each source estimated.
   if (plan.runs.size() <= 30) {
-    for (const auto& r : plan.runs)
+    for (const auto& r : plan.runs) {
       std::fprintf(stderr, "  %-32s %8.0f CPU-s  (%s)\n", r.key().c_str(), r.estimate_cpu_s,
                    r.estimate_from.c_str());
+      if (r.accuracy) std::fprintf(stderr, "      %s\n", r.accuracy->summary.c_str());
+    }
   } else {
+    std::map<std::string, int> plans;  // accuracy plans without the rule list
+    for (const auto& r : plan.runs)
+      if (r.accuracy) ++plans[r.key().substr(r.key().rfind('.') + 1) + ": " +
+                              r.accuracy->summary.substr(0, r.accuracy->summary.find("; needs"))];
+    for (const auto& [what, n] : plans) std::fprintf(stderr, "  %4d runs: %s\n", n, what.c_str());
     std::map<std::string, std::pair<int, double>> by;
     for (const auto& r : plan.runs) {
       auto& [n, cpu] = by[r.estimate_from];
@@ -194,6 +201,9 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
     for (const auto& [from, v] : by)
       std::fprintf(stderr, "  %4d runs, %8.0f CPU-s: %s\n", v.first, v.second, from.c_str());
   }
+  if (!plan.unread.empty())
+    std::fprintf(stderr, "  not simulated (no selected rule reads them): %s\n",
+                 fmt::format("{}", fmt::join(plan.unread, ", ")).c_str());
   if (sch.over.empty()) return 0;
   std::fprintf(stderr, "granval validate: the plan exceeds --budget %s (ETA %.1f min); %zu runs "
                "would end after it and their rules go unjudged:\n",

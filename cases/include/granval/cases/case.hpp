@@ -131,5 +131,18 @@ inline std::int64_t particles(const Case& c, Method m) {
   }
   return 0;
 }
+inline void set_particles(Case& c, Method m, std::int64_t N) {
+  switch (m) {
+    case Method::dsmc:
+      c.dsmc.N = N;
+      break;
+    case Method::edmd:
+      c.edmd.N = N;
+      break;
+    case Method::lammps:
+      c.lammps.N = N;
+      break;
+  }
+}
 
 }  // namespace granval::cases

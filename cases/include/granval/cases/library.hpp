@@ -32,6 +32,11 @@ struct Preset {
   double block_time_scale = 1.0;
   double warmup_scale = 1.0;
   double budget_min = 0.0;  // documented wall-clock budget on 2 cores (minutes), not enforced
+  // accuracy = "rules" (issue 12): each run's accuracy is derived from the rules that read it
+  // (validation/needs.hpp): N is the cheapest of the preset's N and its fractions whose bias
+  // is small beside the rules' bands, `blocks` is the least number of sampling blocks, and a
+  // run samples until its rules' needs are met. "fixed" (default): N and blocks as given.
+  bool accuracy_from_rules = false;
 };
 
 std::vector<Preset> load_presets(const std::string& path);  // throws CaseError

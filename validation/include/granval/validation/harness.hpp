@@ -13,6 +13,7 @@
 #include "granval/sim/layer_profiles.hpp"
 #include "granval/validation/compare.hpp"
 #include "granval/validation/measurement.hpp"
+#include "granval/validation/needs.hpp"
 
 namespace granval::validation {
 
@@ -53,6 +54,10 @@ struct RunRecord {
   // Harness::estimate: expected CPU seconds (NaN: unknown) and where the figure comes from.
   double estimate_cpu_s = 0.0;
   std::string estimate_from;
+  // A preset with accuracy = "rules": what the run's rules need and the plan that follows
+  // (needs.hpp); the run samples until the needs are met. Absent: the preset's resolution.
+  std::vector<Need> needs;
+  std::optional<AccuracyPlan> accuracy;
   std::string key() const { return c.name + "." + std::string(cases::name(method)); }
 };
 
@@ -95,6 +100,8 @@ struct Plan {
   std::vector<cases::Preset> presets;  // every preset of the library (names for checks)
   std::vector<RunRecord> runs;
   std::vector<cases::Sweep> sweeps;
+  // accuracy = "rules": the runs (<case>.<method>) that no selected rule reads, not simulated.
+  std::vector<std::string> unread;
 };
 
 class Harness {
@@ -102,7 +109,8 @@ class Harness {
   explicit Harness(HarnessOptions o) : o_(std::move(o)) {}
   const HarnessOptions& options() const { return o_; }
 
-  // The selected runs and sweeps, at the preset's resolution. Throws cases::CaseError for bad
+  // The selected runs and sweeps, at the preset's resolution (with accuracy = "rules", at the
+  // particle number and blocks their rules need: needs.hpp). Throws cases::CaseError for bad
   // case files or an empty selection.
   Plan plan() const;
   // The expected CPU of every run before it starts: 0 for one that will be reused; its stored

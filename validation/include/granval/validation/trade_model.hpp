@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "granval/cases/case.hpp"
@@ -19,6 +20,16 @@ struct TradeModel {
     double ref = 1.0, cost_power = 0.0;
   };
   std::vector<Knob> knobs;
+  // Per quantity: σ = noise / sqrt(N × sampled time), the extrapolated value, and the 1/N
+  // bias term c/N ± err/N of the particle-number knob (has_N false when the model has none).
+  struct Quantity {
+    std::string name;
+    double noise = 0, extrapolated = 0;
+    bool has_N = false;
+    double c_N = 0, c_N_err = 0;
+  };
+  std::vector<Quantity> quantities;
+  const Quantity* quantity(std::string_view name) const;
 };
 
 // The model of `method` in dir (dir/<method>.toml); nullopt when there is none. Throws

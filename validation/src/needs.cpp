@@ -1,0 +1,236 @@
+// The accuracy a run needs, from its rules (needs.hpp).
+#include "granval/validation/needs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "granval/cases/load.hpp"
+#include "granval/sim/geometry.hpp"
+#include "granval/theory/couette.hpp"
+#include "granval/theory/coefficients.hpp"
+#include "granval/validation/measurement.hpp"
+
+namespace granval::validation {
+
+using cases::Quantity;
+using cases::Reference;
+
+namespace {
+
+bool applies(const cases::Rule& r, cases::Method method, const std::string& preset,
+             const std::string& only) {
+  const auto has = [](const auto& v, const auto& x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+  };
+  const bool reads = r.methods.empty() || has(r.methods, method) ||
+                     cases::as_method(r.reference) == method;  // the reference of a cross-check
+  return reads && (r.presets.empty() || has(r.presets, preset)) &&
+         (only.empty() || cases::glob_match(only, r.id));
+}
+
+// |dγ/da| of Grad's solution at a (central difference; the branch is smooth there).
+double grad_slope(double alpha, double a, int d) {
+  const double h = 1e-4;
+  const theory::GradResult lo = theory::grad(alpha, a - h, d), hi = theory::grad(alpha, a + h, d);
+  if (!lo.physical || !hi.physical) return std::nan("");
+  return std::fabs(hi.sol.gamma - lo.sol.gamma) / (2 * h);
+}
+
+}  // namespace
+
+std::vector<Need> needs_of(const cases::Case& c, cases::Method method, const std::string& preset,
+                           const std::vector<const cases::Sweep*>& sweeps, const std::string& only,
+                           std::vector<std::string>* why) {
+  std::vector<Need> out;
+  const auto none = [&](const cases::Rule& r, const std::string& reason) {
+    if (why) why->push_back(r.id + ": " + reason);
+  };
+  for (const cases::Rule& r : c.rules) {
+    if (!applies(r, method, preset, only)) continue;
+    Need n{Need::Kind::error, r.quantity, r.tol.n_sigma, r.tol.abs, r.tol.rel, r.id};
+    switch (cases::info(r.quantity).scope) {
+      case cases::Scope::discrete:
+        n.kind = Need::Kind::sign;
+        if (r.quantity == Quantity::flow_class) {
+          n.quantity = Quantity::gamma;
+          out.push_back(n);
+          n.quantity = Quantity::Phi;
+        } else {
+          n.quantity = r.quantity == Quantity::gamma_sign ? Quantity::gamma : Quantity::Phi;
+        }
+        out.push_back(n);
+        break;
+      case cases::Scope::measured:
+      case cases::Scope::profile:
+        if (r.reference == Reference::sign || r.reference == Reference::baseline) {
+          none(r, r.reference == Reference::sign ? "a trend (its sign), judged along a series"
+                                                 : "a regression band: any accuracy");
+        } else if (!(r.tol.abs > 0 || r.tol.rel > 0)) {
+          none(r, "a purely statistical band: valid at any accuracy");
+        } else {
+          out.push_back(n);
+        }
+        break;
+      default:
+        none(r, "not read from one run");
+    }
+  }
+  for (const cases::Sweep* s : sweeps)
+    for (const cases::Rule& r : s->rules) {
+      if (!only.empty() && !cases::glob_match(only, r.id)) continue;
+      if (r.quantity != Quantity::gamma_transition) {
+        if (r.quantity == Quantity::Phi_transition)
+          none(r, "no closed-form slope of Phi(a) to convert its band; the gamma target "
+                  "fixes the members' sampling");
+        continue;
+      }
+      const double a0 = theory::a_LTu(c.physics.alpha, c.physics.d);
+      const double slope = grad_slope(c.physics.alpha, a0, c.physics.d);
+      if (!std::isfinite(slope) || !(r.tol.rel > 0)) {
+        none(r, "no Grad slope at a_LTu");
+        continue;
+      }
+      out.push_back({Need::Kind::error, Quantity::gamma, r.tol.n_sigma,
+                     r.tol.rel * a0 * slope, 0.0,
+                     fmt::format("{} ({} × a_LTu {:.4g} × Grad's slope dγ/da {:.3g})", r.id,
+                                 r.tol.rel, a0, slope)});
+    }
+  return out;
+}
+
+sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
+                                           const std::vector<Need>& needs) {
+  sim::RunOptions::SamplingCheck c;
+  MeasureOptions opt;
+  opt.degree_scan = false;  // errors only
+  const Measurement m = measure_run(so_far, opt);
+  if (!m.measured) {
+    c.note = "not measurable yet: " + m.measure_error;
+    return c;
+  }
+  c.enough = true;
+  double worst = 0;  // the largest (blocks needed / blocks so far), σ ∝ B^{−1/2}
+  std::set<std::string> said;
+  for (const Need& n : needs) {
+    const std::optional<Value> v = value_of(m, n.quantity);
+    const std::string q(cases::name(n.quantity));
+    double ratio = INFINITY;  // σ over the σ the need allows
+    std::string text;
+    if (v && std::isfinite(v->value) && std::isfinite(v->err)) {
+      if (n.kind == Need::Kind::sign) {
+        // σ ∝ B^{-1/2} with the bias fixed: the ratio is σ over the σ the need allows.
+        const double room = std::fabs(v->value) - n.bias;
+        ratio = room > 0 ? n.n_sigma * v->err / room : INFINITY;
+        text = fmt::format("{} at {:.1f}σ (sign needs {}σ{})", q, std::fabs(v->value) / v->err,
+                           n.n_sigma,
+                           n.bias > 0 ? fmt::format(" + bias bound {:.2g}", n.bias) : "");
+      } else {
+        const double allowed = (n.abs + n.rel * std::fabs(v->value)) / n.n_sigma;
+        ratio = v->err / allowed;
+        text = fmt::format("σ_{} {:.2g} {} {:.2g}", q, v->err, ratio <= 1 ? "<=" : ">", allowed);
+      }
+    } else {
+      text = q + " not measurable yet";
+    }
+    c.enough = c.enough && ratio <= 1;
+    worst = std::max(worst, ratio * ratio);
+    if (said.insert(text).second) c.note += (c.note.empty() ? "" : ", ") + text;
+  }
+  c.fraction = std::isfinite(worst) && worst > 0 ? std::min(1.0, 1.0 / worst) : 0.0;
+  if (needs.empty()) c.note = "no rule needs more";
+  return c;
+}
+
+AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vector<Need>& needs,
+                           const TradeModel* model, std::int64_t n_min) {
+  AccuracyPlan p;
+  const std::int64_t N0 = cases::particles(c, method);
+  p.N = N0;
+  p.min_blocks = c.sampling.blocks;
+  std::string why;
+  // The theory's γ and Φ of the case (internal units, σ = 1: λ̄ = 1), for the sign needs.
+  std::optional<theory::CouetteState> st;
+  if (std::any_of(needs.begin(), needs.end(),
+                  [](const Need& n) { return n.kind == Need::Kind::sign; })) {
+    const sim::Geometry g = sim::make_geometry(c.physics, 1.0);
+    st = theory::couette_state(g.alpha, g.d, g.T_lo, g.T_hi, g.U_lo, g.U_hi, g.h,
+                               g.n_mean * std::pow(g.sigma, g.d - 1));
+  }
+  // The 1/N bias bound of a need at N and its allowance (NaN: unconstrained).
+  const auto bound = [&](const Need& n, double N) {
+    const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;
+    return q && q->has_N ? (std::fabs(q->c_N) + q->c_N_err) / N : 0.0;
+  };
+  const auto allowance = [&](const Need& n) {
+    const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;
+    if (n.kind == Need::Kind::error)
+      return kBiasFraction * (n.abs + n.rel * std::fabs(q ? q->extrapolated : 0.0));
+    if (!st) return 0.0;  // no prediction: no sign is safe from the bias at a lower N
+    const double x = n.quantity == Quantity::gamma ? st->profile.gamma() : st->profile.Phi();
+    return kBiasFraction * std::fabs(x);
+  };
+  if (!model) {
+    why = "N kept: no trade model";
+  } else {
+    for (const double f : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
+      const std::int64_t N = std::max<std::int64_t>(n_min, std::llround(N0 * f));
+      if (N >= N0) break;
+      cases::Case trial = c;
+      cases::set_particles(trial, method, N);
+      try {
+        cases::check_case(trial);
+      } catch (const cases::CaseError&) {
+        continue;  // below the case's limits (particles per layer, box sides)
+      }
+      const auto over = std::find_if(needs.begin(), needs.end(), [&](const Need& n) {
+        return bound(n, static_cast<double>(N)) > allowance(n);
+      });
+      if (over != needs.end()) {
+        why = fmt::format("N kept at {}: {} ({}) 1/N bias bound {:.2g} > {:.2g} at N = {}", N0,
+                          over->rule, cases::name(over->quantity),
+                          bound(*over, static_cast<double>(N)), allowance(*over), N);
+        continue;
+      }
+      p.N = N;
+      break;
+    }
+    if (p.N < N0)
+      why = fmt::format("N {} of {}: every modelled 1/N bias <= {} of its allowance", p.N, N0,
+                        kBiasFraction);
+    else if (why.empty())
+      why = "N kept";
+  }
+  for (Need& n : needs)
+    if (n.kind == Need::Kind::sign) n.bias = bound(n, static_cast<double>(p.N));
+  p.max_blocks = std::max(
+      p.min_blocks,
+      static_cast<int>(std::min<double>(
+          std::floor(kMaxSamplingFactor * c.sampling.blocks * static_cast<double>(N0) / p.N),
+          1e6)));
+  double blocks = p.min_blocks;
+  for (const Need& n : needs) {
+    const TradeModel::Quantity* q =
+        model ? model->quantity(cases::name(n.quantity)) : nullptr;
+    if (n.kind != Need::Kind::error || !q || !(q->noise > 0)) continue;
+    const double sigma = (n.abs + n.rel * std::fabs(q->extrapolated)) / n.n_sigma;
+    const double t = std::pow(q->noise / sigma, 2) / static_cast<double>(p.N);
+    blocks = std::max(blocks, std::ceil(t / c.sampling.block_time));
+  }
+  p.expected_blocks = static_cast<int>(std::min<double>(blocks, p.max_blocks));
+  std::set<std::string> seen;
+  std::string list;
+  for (const Need& n : needs) {
+    const std::string t = n.kind == Need::Kind::sign
+                              ? fmt::format("sign of {} ({}σ)", cases::name(n.quantity), n.n_sigma)
+                              : fmt::format("σ_{} for {}", cases::name(n.quantity), n.rule);
+    if (seen.insert(t).second) list += (list.empty() ? "" : "; ") + t;
+  }
+  p.summary = fmt::format("{}; blocks {} … {}; needs: {}", why, p.min_blocks, p.max_blocks,
+                          list.empty() ? "none (sampling stops at the least blocks)" : list);
+  return p;
+}
+
+}  // namespace granval::validation
