@@ -188,7 +188,7 @@ void Harness::execute_one(RunRecord& r) const {
       ro.seed = r.seed;
       ro.progress = o_.progress && o_.jobs == 1;
       if (r.accuracy) {
-        ro.check = [needs = r.needs](const sim::LayerProfiles& p) { return check_needs(p, needs); };
+        ro.check = needs_check(r.needs, r.accuracy->max_blocks);
         ro.max_blocks = r.accuracy->max_blocks;
       }
       r.profiles = sim::make_simulator(cases::name(r.method))->run(r.c, ro);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <set>
 
 #include "granval/cases/load.hpp"
@@ -102,15 +103,12 @@ std::vector<Need> needs_of(const cases::Case& c, cases::Method method, const std
 }
 
 sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
-                                           const std::vector<Need>& needs) {
+                                           const std::vector<Need>& needs, int max_blocks) {
+  const double B = so_far.n_blocks;
   sim::RunOptions::SamplingCheck c;
   MeasureOptions opt;
   opt.degree_scan = false;  // errors only
   const Measurement m = measure_run(so_far, opt);
-  if (!m.measured) {
-    c.note = "not measurable yet: " + m.measure_error;
-    return c;
-  }
   c.enough = true;
   double worst = 0;  // the largest (blocks needed / blocks so far), σ ∝ B^{−1/2}
   std::set<std::string> said;
@@ -133,15 +131,42 @@ sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
         text = fmt::format("σ_{} {:.2g} {} {:.2g}", q, v->err, ratio <= 1 ? "<=" : ">", allowed);
       }
     } else {
-      text = q + " not measurable yet";
+      text = q + " not measurable yet" +
+             (!m.measured && cases::info(n.quantity).scope == cases::Scope::measured
+                  ? ": " + m.measure_error
+                  : "");
     }
-    c.enough = c.enough && ratio <= 1;
-    worst = std::max(worst, ratio * ratio);
+    const double projected = B * ratio * ratio;  // blocks the need takes
+    if (ratio > 1 && max_blocks > 0 && projected > max_blocks) {
+      text += std::isfinite(projected)
+                  ? fmt::format(": cannot be met within {} blocks (needs ~{:.0f})", max_blocks,
+                                projected)
+                  : fmt::format(": cannot be met within {} blocks", max_blocks);
+    } else {
+      c.enough = c.enough && ratio <= 1;
+      worst = std::max(worst, ratio * ratio);
+    }
     if (said.insert(text).second) c.note += (c.note.empty() ? "" : ", ") + text;
   }
   c.fraction = std::isfinite(worst) && worst > 0 ? std::min(1.0, 1.0 / worst) : 0.0;
   if (needs.empty()) c.note = "no rule needs more";
   return c;
+}
+
+std::function<sim::RunOptions::SamplingCheck(const sim::LayerProfiles&)> needs_check(
+    std::vector<Need> needs, int max_blocks) {
+  struct State {
+    int next = 0;
+    sim::RunOptions::SamplingCheck last;
+  };
+  auto st = std::make_shared<State>();
+  return [needs = std::move(needs), max_blocks, st](const sim::LayerProfiles& p) {
+    const int b = p.n_blocks;
+    if (b < st->next && b < max_blocks) return st->last;
+    st->last = check_needs(p, needs, max_blocks);
+    st->next = std::max(b + 1, static_cast<int>(std::ceil(1.1 * b)));
+    return st->last;
+  };
 }
 
 AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vector<Need>& needs,

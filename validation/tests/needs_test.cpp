@@ -127,3 +127,26 @@ TEST(Needs, ParticleNumberFromTheBiasModel) {
   EXPECT_EQ(f.expected_blocks,
             std::min(f.max_blocks, static_cast<int>(std::ceil(t / c.sampling.block_time))));
 }
+
+TEST(Needs, ANeedBeyondTheCapDoesNotHoldTheRun) {
+  const sim::LayerProfiles p = make_synthetic(synthetic_example(theory::FlowClass::CTy));
+  const std::vector<Need> out_of_reach = {
+      {Need::Kind::error, Quantity::theta_x, 2, 1e-9, 0, "tight"},
+      {Need::Kind::error, Quantity::theta_y, 2, 0, 0.03, "loose"}};
+  // Without a cap the tight need holds the run; with one it cannot be met and is said so.
+  EXPECT_FALSE(check_needs(p, out_of_reach).enough);
+  const auto c = check_needs(p, out_of_reach, 64);
+  EXPECT_TRUE(c.enough) << c.note;
+  EXPECT_NE(c.note.find("cannot be met within 64 blocks"), std::string::npos) << c.note;
+  // A reachable unmet need still holds it: 16 blocks at 1.5× its σ project to 36 <= 64.
+  const auto probe = check_needs(p, {{Need::Kind::error, Quantity::theta_x, 1, 1e-9, 0, "x"}});
+  EXPECT_FALSE(probe.enough);
+  // The σ reached, read back from the fraction: σ/σ_allowed = fraction^{-1/2}.
+  const double sigma = 1e-9 / std::sqrt(probe.fraction);
+  const std::vector<Need> near = {{Need::Kind::error, Quantity::theta_x, 1, sigma / 1.5, 0, "n"}};
+  EXPECT_FALSE(check_needs(p, near, 64).enough);
+  EXPECT_TRUE(check_needs(p, near, 30).enough);  // 36 > 30: out of reach
+  // The harness's check answers again only once the block count grew by 10%.
+  auto chk = needs_check(near, 64);
+  EXPECT_FALSE(chk(p).enough);
+}

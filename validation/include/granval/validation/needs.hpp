@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,9 +49,16 @@ std::vector<Need> needs_of(const cases::Case& c, cases::Method method, const std
                            const std::vector<const cases::Sweep*>& sweeps, const std::string& only,
                            std::vector<std::string>* why = nullptr);
 
-// The run-to-tolerance check of sim::RunOptions: enough when every need is met.
+// The run-to-tolerance check of sim::RunOptions: enough when every need is met. With
+// max_blocks > 0 a need whose projection (σ ∝ B^{−1/2}: B·(σ/σ allowed)²) exceeds max_blocks
+// cannot be met within the cap: it no longer holds the run, and the note says so; a run
+// stops when the needs that can be met are.
 sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
-                                           const std::vector<Need>& needs);
+                                           const std::vector<Need>& needs, int max_blocks = 0);
+// The check the harness runs with: check_needs at block counts growing by 10% or more (the
+// reduction of B blocks costs O(B²)), the last answer in between.
+std::function<sim::RunOptions::SamplingCheck(const sim::LayerProfiles&)> needs_check(
+    std::vector<Need> needs, int max_blocks);
 
 // The accuracy plan of one run of a preset with accuracy = "rules".
 struct AccuracyPlan {
