@@ -9,8 +9,6 @@
 #include <set>
 
 #include "granval/cases/load.hpp"
-#include "granval/sim/geometry.hpp"
-#include "granval/theory/couette.hpp"
 #include "granval/theory/coefficients.hpp"
 #include "granval/validation/measurement.hpp"
 
@@ -176,14 +174,6 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
   p.N = N0;
   p.min_blocks = c.sampling.blocks;
   std::string why;
-  // The theory's γ and Φ of the case (internal units, σ = 1: λ̄ = 1), for the sign needs.
-  std::optional<theory::CouetteState> st;
-  if (std::any_of(needs.begin(), needs.end(),
-                  [](const Need& n) { return n.kind == Need::Kind::sign; })) {
-    const sim::Geometry g = sim::make_geometry(c.physics, 1.0);
-    st = theory::couette_state(g.alpha, g.d, g.T_lo, g.T_hi, g.U_lo, g.U_hi, g.h,
-                               g.n_mean * std::pow(g.sigma, g.d - 1));
-  }
   // The 1/N bias bound of a need at N and its allowance (NaN: unconstrained).
   const auto bound = [&](const Need& n, double N) {
     const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;
@@ -191,13 +181,13 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
   };
   const auto allowance = [&](const Need& n) {
     const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;
-    if (n.kind == Need::Kind::error)
-      return kBiasFraction * (n.abs + n.rel * std::fabs(q ? q->extrapolated : 0.0));
-    if (!st) return 0.0;  // no prediction: no sign is safe from the bias at a lower N
-    const double x = n.quantity == Quantity::gamma ? st->profile.gamma() : st->profile.Phi();
-    return kBiasFraction * std::fabs(x);
+    return kBiasFraction * (n.abs + n.rel * std::fabs(q ? q->extrapolated : 0.0));
   };
-  if (!model) {
+  const bool signs = std::any_of(needs.begin(), needs.end(),
+                                 [](const Need& n) { return n.kind == Need::Kind::sign; });
+  if (signs) {
+    why = "N kept: sign rules";
+  } else if (!model) {
     why = "N kept: no trade model";
   } else {
     for (const double f : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {

@@ -111,14 +111,9 @@ TEST(Needs, ParticleNumberFromTheBiasModel) {
   EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, theta, &m, 50000).N, 50000);
   std::vector<Need> with_sign = theta;
   with_sign.push_back({Need::Kind::sign, Quantity::gamma, 2, 0, 0, "gamma_sign"});
-  // A sign need: the bias bound at most 0.25 of the theory's |γ| at A (Grad's, a few 1e-3),
-  // recorded in the need; a Φ sign without an N term in the model does not constrain N.
-  const AccuracyPlan s = plan_accuracy(c, cases::Method::dsmc, with_sign, &m, 0);
-  EXPECT_GT(s.N, 2000);  // theta alone allowed 2000
-  EXPECT_LT(s.N, 200000);
-  EXPECT_DOUBLE_EQ(with_sign.back().bias, 4.5 / static_cast<double>(s.N));
-  m.quantities[1].c_N = 25;  // a 6× larger bound needs a larger N
-  EXPECT_GT(plan_accuracy(c, cases::Method::dsmc, with_sign, &m, 0).N, s.N);
+  // A sign need keeps N and records its bias bound there.
+  EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, with_sign, &m, 0).N, 200000);
+  EXPECT_DOUBLE_EQ(with_sign.back().bias, 4.5 / 200000);
   EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, theta, nullptr, 0).N, 200000);
   // The expected blocks follow σ = noise/sqrt(N t): a band needing more than 16 blocks.
   std::vector<Need> fine = {{Need::Kind::error, Quantity::theta_x, 2, 1e-4, 0, "fine"}};
