@@ -46,7 +46,8 @@ std::vector<Preset> load_presets(const std::string& path) {
   if (root.empty()) throw CaseError(path + ": no presets, expected at least one [<preset>] table");
   const std::vector<std::string> keys = {"description",      "cases",        "sweeps",    "methods",
                                          "extra_runs",       "N_scale",      "N_min",     "blocks",
-                                         "block_time_scale", "warmup_scale", "budget_min", "accuracy"};
+                                         "block_time_scale", "warmup_scale", "budget_min", "accuracy",
+                                         "extrapolate"};
   std::vector<Preset> out;
   for (auto&& [k, v] : root) {
     const std::string name(k.str());
@@ -72,6 +73,7 @@ std::vector<Preset> load_presets(const std::string& path) {
     std::string accuracy = "fixed";
     r.read(*t, name, "accuracy", accuracy);
     p.accuracy_from_rules = accuracy == "rules";
+    r.read(*t, name, "extrapolate", p.extrapolate);
     const detail::Checker c{path, &r.lines};
     if (accuracy != "fixed" && accuracy != "rules")
       c.bad(name + ".accuracy", "\"" + accuracy + "\"", "\"fixed\" or \"rules\"");

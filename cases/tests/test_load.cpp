@@ -514,6 +514,25 @@ TEST(Presets, ScaleResolutionAsDocumented) {
   for (const char* n : {"ci", "default", "release"}) EXPECT_NO_THROW(gc::find_preset(presets, n));
 }
 
+TEST(Presets, AccuracyFromTheRulesAndExtrapolation) {
+  // release: accuracy = "rules" and extrapolate = true; ci and default: fixed, measured values.
+  const auto presets = gc::load_presets(kDir + "/presets.toml");
+  EXPECT_TRUE(gc::find_preset(presets, "release").accuracy_from_rules);
+  EXPECT_TRUE(gc::find_preset(presets, "release").extrapolate);
+  EXPECT_FALSE(gc::find_preset(presets, "ci").accuracy_from_rules);
+  EXPECT_FALSE(gc::find_preset(presets, "default").extrapolate);
+  std::ofstream(testing::TempDir() + "/presets_acc.toml")
+      << "[x]\ncases = [\"*\"]\naccuracy = \"fast\"\n";
+  try {
+    gc::load_presets(testing::TempDir() + "/presets_acc.toml");
+    FAIL();
+  } catch (const gc::CaseError& err) {
+    EXPECT_NE(std::string(err.what()).find("x.accuracy = \"fast\", expected \"fixed\" or \"rules\""),
+              std::string::npos)
+        << err.what();
+  }
+}
+
 TEST(Presets, ExtraRunsAddMethodsToMatchingCasesOnly) {
   // extra_runs globs on <case>.<method> widen `methods` for the matching cases; cross-check
   // rules against a method the preset does not run are dropped.

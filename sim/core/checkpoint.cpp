@@ -2,6 +2,8 @@
 // 1-D dataset per key; group /str with one string attribute per key.
 #include "granval/sim/checkpoint.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "h5_detail.hpp"
@@ -50,6 +52,34 @@ void read_group(hid_t f, const char* name, const std::string& path,
 
 }  // namespace
 
+namespace {
+template <class T>
+void require(const std::vector<T>& v, T lo, T hi, const std::string& key, bool finite_only) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const T x = v[i];
+    if (finite_only ? std::isfinite(static_cast<double>(x)) : (x >= lo && x <= hi)) continue;
+    std::ostringstream o;
+    o.precision(17);
+    o << "checkpoint: " << key << "[" << i << "] = " << x << ", expected "
+      << (finite_only ? std::string("a finite value") : "a value in [" + std::to_string(lo) +
+                                                             ", " + std::to_string(hi) + "]")
+      << " (a corrupted or foreign checkpoint: delete it to start afresh)";
+    throw CheckpointMismatch(o.str());
+  }
+}
+}  // namespace
+
+void require_in(const std::vector<double>& v, double lo, double hi, const std::string& key) {
+  require(v, lo, hi, key, false);
+}
+void require_in(const std::vector<std::int64_t>& v, std::int64_t lo, std::int64_t hi,
+                const std::string& key) {
+  require(v, lo, hi, key, false);
+}
+void require_finite(const std::vector<double>& v, const std::string& key) {
+  require(v, 0.0, 0.0, key, true);
+}
+
 double Checkpoint::get(const std::string& key) const {
   const auto& v = find(f64, key, "f64");
   if (v.size() != 1) throw std::runtime_error("checkpoint: " + key + " is not a scalar");
@@ -90,7 +120,8 @@ void Checkpoint::put_tally(const std::string& key, const WallTally& t) {
 }
 WallTally Checkpoint::get_tally(const std::string& key) const {
   const auto& v = array(key);
-  if (v.size() != 4) throw std::runtime_error("checkpoint: bad wall tally " + key);
+  if (v.size() != 4) throw CheckpointMismatch("checkpoint: bad wall tally " + key);
+  require_finite(v, key);
   WallTally t;
   t.hits = get_int(key + "_hits");
   t.momentum_in = {v[0], v[1], v[2]};
@@ -104,7 +135,8 @@ void Checkpoint::put_sampler(const std::string& key, LayerSampler& s) {
 void Checkpoint::get_sampler(const std::string& key, LayerSampler& s) const {
   const auto& v = array(key);
   if (v.size() != s.raw().size())
-    throw std::runtime_error("checkpoint: sampler " + key + " has a different layer count");
+    throw CheckpointMismatch("checkpoint: sampler " + key + " has a different layer count");
+  require_finite(v, key);
   s.raw() = v;
   s.raw_snapshots() = get_int(key + "_snapshots");
 }
@@ -123,10 +155,24 @@ void Checkpoint::put_profiles(const LayerProfiles& p) {
 }
 
 void Checkpoint::get_profiles(LayerProfiles& p) const {
-  for (int f = 0; f < kFieldCount; ++f)
-    p.data[f] = array("prof_" + std::string(field_name(static_cast<Field>(f))));
-  const auto& wl = array("walls_lo");
-  const auto& wh = array("walls_hi");
+  const auto sized = [&](const std::string& key, std::size_t n) -> const std::vector<double>& {
+    const auto& v = array(key);
+    if (v.size() != n)
+      throw CheckpointMismatch("checkpoint: " + key + " holds " + std::to_string(v.size()) +
+                               " values, expected " + std::to_string(n) +
+                               " (a corrupted or foreign checkpoint: delete it to start afresh)");
+    return v;
+  };
+  for (int f = 0; f < kFieldCount; ++f) {
+    const std::string key = "prof_" + std::string(field_name(static_cast<Field>(f)));
+    p.data[f] = sized(key, p.data[f].size());
+  }
+  const std::size_t B = static_cast<std::size_t>(p.n_blocks);
+  const auto& wl = sized("walls_lo", 4 * B);
+  const auto& wh = sized("walls_hi", 4 * B);
+  require_finite(wl, "walls_lo"), require_finite(wh, "walls_hi");
+  require_finite(sized("prof_t_start", p.t_start.size()), "prof_t_start");
+  require_finite(sized("prof_t_end", p.t_end.size()), "prof_t_end");
   for (int b = 0; b < p.n_blocks; ++b) {
     p.wall_lo[b] = {wl[4 * b], wl[4 * b + 1], wl[4 * b + 2], wl[4 * b + 3]};
     p.wall_hi[b] = {wh[4 * b], wh[4 * b + 1], wh[4 * b + 2], wh[4 * b + 3]};

@@ -322,7 +322,15 @@ class Driver {
     if (k.text("fingerprint") != fingerprint())
       throw CheckpointMismatch(path + ": checkpoint is of another run: '" + k.text("fingerprint") +
                                "', this run: '" + fingerprint() + "'");
-    m_.load(k);
+    try {
+      m_.load(k);
+      load_driver(k);
+    } catch (const CheckpointMismatch& e) {
+      throw CheckpointMismatch(path + ": " + e.what());
+    }
+  }
+
+  void load_driver(const Checkpoint& k) {
     steady_text_ = k.text("run_steady_state");
     last_verdict_ = k.text("run_last_verdict");
     phase_ = static_cast<Phase>(k.get_int("run_phase"));
@@ -336,6 +344,14 @@ class Driver {
     stop_ = k.text("run_stop");
     cpu_base_ = k.get("run_cpu_s");
     wall_base_ = k.get("run_wall_s");
+    using I = std::int64_t;
+    require_in(std::vector<I>{k.get_int("run_phase")}, I{0}, I{static_cast<int>(Phase::done)},
+               "run_phase");
+    require_in(std::vector<I>{blocks_done_}, I{0}, I{capacity_}, "run_blocks_done");
+    require_in(std::vector<I>{tests_}, I{0}, I{std::numeric_limits<int>::max()}, "run_tests");
+    require_in(std::vector<double>{warmup_time_, block_duration_, cpu_base_, wall_base_}, 0.0,
+               std::numeric_limits<double>::max(),
+               "run_warmup_time, run_block_duration, run_cpu_s, run_wall_s");
     k.get_sampler("run_sampler", sampler_);
     k.get_profiles(out_);
   }

@@ -155,13 +155,21 @@ class Engine final : public RunMethod {
   void load(const Checkpoint& k) override {
     resize_particles();
     y_ = k.array("y"), vx_ = k.array("vx"), vy_ = k.array("vy"), vz_ = k.array("vz");
-    if (static_cast<std::int64_t>(y_.size()) != N_)
-      throw std::runtime_error("dsmc: checkpoint particle count differs");
+    if (static_cast<std::int64_t>(y_.size()) != N_ || vx_.size() != y_.size() ||
+        vy_.size() != y_.size() || vz_.size() != y_.size())
+      throw CheckpointMismatch("dsmc: checkpoint particle count differs");
+    require_in(y_, g_.y_lo, g_.y_hi, "y");
+    require_finite(vx_, "vx"), require_finite(vy_, "vy"), require_finite(vz_, "vz");
     t_ = k.get("t");
     collisions_ = k.get_int("collisions"), moves_ = k.get_int("moves");
+    require_in(std::vector<double>{t_}, 0.0, std::numeric_limits<double>::max(), "t");
+    require_in(std::vector<std::int64_t>{collisions_, moves_}, std::int64_t{0},
+               std::numeric_limits<std::int64_t>::max(), "collisions, moves");
     rng_.set_state(k.get_rng("rng"));
     diag_.dissipation = k.array("diag_dissipation"), diag_.V4 = k.array("diag_V4");
     diag_.t_start = k.array("diag_t_start"), diag_.t_end = k.array("diag_t_end");
+    for (const char* key : {"diag_dissipation", "diag_V4", "diag_t_start", "diag_t_end"})
+      require_finite(k.array(key), key);
     rebin_pending_ = true;
   }
 

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -121,7 +123,8 @@ class Method final : public RunMethod {
     const auto& r = k.array("r");
     const auto& v = k.array("v");
     if (r.size() != 3 * static_cast<std::size_t>(N_) || v.size() != r.size())
-      throw std::runtime_error("edmd: checkpoint particle count differs");
+      throw CheckpointMismatch("edmd: checkpoint particle count differs");
+    require_finite(r, "r"), require_finite(v, "v");
     for (std::size_t i = 0; i < r.size(); i += 3) {
       st.r.push_back({r[i], r[i + 1], r[i + 2]});
       st.v.push_back({v[i], v[i + 1], v[i + 2]});
@@ -133,8 +136,19 @@ class Method final : public RunMethod {
     if (grid.size() != 3) throw std::runtime_error("edmd: checkpoint has no cell grid");
     for (int a = 0; a < 3; ++a) st.grid[a] = static_cast<int>(grid[a]);
     st.now = k.get("now");
+    require_in(std::vector<double>{st.now}, 0.0, std::numeric_limits<double>::max(), "now");
+    require_in(st.t_last, -std::numeric_limits<double>::infinity(), st.now, "t_last");  // -inf: none yet
+    if (st.t_last.size() != static_cast<std::size_t>(N_) ||
+        st.count.size() != static_cast<std::size_t>(N_) ||
+        st.cell.size() != 3 * static_cast<std::size_t>(N_))
+      throw CheckpointMismatch("edmd: checkpoint particle count differs");
+    // Cells off the grid are refused by EdmdSystem.
+    require_in(grid, std::int64_t{1}, std::int64_t{1} << 20, "grid");
+    require_in(st.count, std::int64_t{0}, std::int64_t{std::numeric_limits<std::uint32_t>::max()},
+               "count");
     const auto& c = k.int_array("counters");
-    if (c.size() != 6) throw std::runtime_error("edmd: checkpoint has bad counters");
+    if (c.size() != 6) throw CheckpointMismatch("edmd: checkpoint has bad counters");
+    require_in(c, std::int64_t{0}, std::numeric_limits<std::int64_t>::max(), "counters");
     st.counters = {c[0], c[1], c[2], c[3], c[4], c[5], k.get("energy_lost")};
     rng_.set_state(k.get_rng("rng"));
     sys_ = std::make_unique<EdmdSystem>(cfg_, st, &rng_);

@@ -313,6 +313,11 @@ ValidationReport Harness::judge(Plan& plan) const {
     ctx.baseline = baseline ? &*baseline : nullptr;
     for (const RunRecord& p : plan.runs)
       if (&p != &r && p.c.name == r.c.name && p.measurement) ctx.peers[p.method] = &*p.measurement;
+    if (plan.preset.extrapolate && !o_.trade_models_dir.empty())
+      if (const auto model = load_trade_model(o_.trade_models_dir, r.method))
+        for (const Bias& b : model_bias(*model, r.c))
+          if (const auto q = cases::quantity_from_name(b.quantity))
+            ctx.bias[*q] = {b.value, b.err};
     out = validation::judge(*r.measurement, r.method, r.c.rules, ctx, o_.rules);
   }
   for (const cases::Sweep& s : plan.sweeps) {

@@ -216,12 +216,31 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
     return out;
   }
   out.x.measured = *v;
-  const Measured* me = m.measured ? &*m.measured : nullptr;
+  const Measured* me0 = m.measured ? &*m.measured : nullptr;
   const auto need_a = [&]() -> bool {
-    if (me) return true;
+    if (me0) return true;
     out.fail = "no measured a (measure failed: " + m.measure_error + ")";
     return false;
   };
+  // Against theory, with JudgeContext::bias: the values extrapolated by the trade model.
+  Measured ex;
+  const Measured* me = me0;
+  std::string extrapolated;
+  const auto unbias = [&](Quantity k, Value x) {
+    const auto it = ctx.bias.find(k);
+    if (it == ctx.bias.end()) return x;
+    return Value{x.value - it->second.value, std::hypot(x.err, it->second.err)};
+  };
+  if (me0 && !ctx.bias.empty() &&
+      (r.reference == Reference::grad || r.reference == Reference::ns)) {
+    ex = *me0;
+    ex.a = unbias(Quantity::a, me0->a);
+    me = &ex;
+    out.x.measured = unbias(q, *v);
+    extrapolated = fmt::format(
+        "; extrapolated (trade model): {} {:+.3g}, a {:+.3g}", cases::name(q),
+        out.x.measured.value - v->value, ex.a.value - me0->a.value);
+  }
   switch (r.reference) {
     case Reference::grad: {
       if (!need_a()) return out;
@@ -234,7 +253,8 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
       const double err = propagate([&](double a) { return grad_value(q, me->alpha, a, me->d); },
                                    me->a.value, me->a.err);
       out.x.reference = {*g, err};
-      out.x.note = fmt::format("Grad at α = {}, a = {:.4g}, d = {}", me->alpha, me->a.value, me->d);
+      out.x.note = fmt::format("Grad at α = {}, a = {:.4g}, d = {}{}", me->alpha, me->a.value,
+                               me->d, extrapolated);
       break;
     }
     case Reference::ns: {
@@ -250,15 +270,15 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
       }
       const double ce = theory::ns_convention(me->d).c_eta;
       const double scale = ns_scale(q, me->d);
-      out.x.measured = {v->value * scale, std::abs(v->err * scale)};
+      out.x.measured = {out.x.measured.value * scale, std::abs(out.x.measured.err * scale)};
       out.x.reference = {
           ns_value(q, me->alpha, ce * me->a.value, me->d),
           propagate([&](double a) { return std::optional(ns_value(q, me->alpha, ce * a, me->d)); },
                     me->a.value, me->a.err)};
       out.x.note = fmt::format(
           "NS at α = {}, a_NS = c_η·a = {:.4g}, d = {}; measured rescaled to the NS convention "
-          "(×{:.5g}, SPEC §2)",
-          me->alpha, ce * me->a.value, me->d, scale);
+          "(×{:.5g}, SPEC §2){}",
+          me->alpha, ce * me->a.value, me->d, scale, extrapolated);
       break;
     }
     case Reference::exact: {

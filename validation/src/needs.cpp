@@ -177,7 +177,8 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
   // The 1/N bias bound of a need at N and its allowance (NaN: unconstrained).
   const auto bound = [&](const Need& n, double N) {
     const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;
-    return q && q->has_N ? (std::fabs(q->c_N) + q->c_N_err) / N : 0.0;
+    const TradeModel::Term* t = q ? q->term(".N") : nullptr;
+    return t && t->power == 1 ? (std::fabs(t->c) + t->err) / N : 0.0;
   };
   const auto allowance = [&](const Need& n) {
     const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;

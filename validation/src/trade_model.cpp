@@ -37,7 +37,7 @@ std::optional<TradeModel> load_trade_model(const std::string& dir, cases::Method
       const toml::table* k = n.as_table();
       if (!k) throw std::runtime_error(path + ": [[knobs]] entries must be tables");
       TradeModel::Knob kn{(*k)["key"].value_or(std::string()), (*k)["ref"].value_or(1.0),
-                          (*k)["cost_power"].value_or(0.0)};
+                          (*k)["cost_power"].value_or(0.0), (*k)["inverse"].value_or(false)};
       if (kn.key.empty() || !(kn.ref > 0))
         throw std::runtime_error(path + ": a knob needs key and ref > 0");
       m.knobs.push_back(kn);
@@ -47,21 +47,44 @@ std::optional<TradeModel> load_trade_model(const std::string& dir, cases::Method
       const toml::table* q = n.as_table();
       if (!q) throw std::runtime_error(path + ": [[quantities]] entries must be tables");
       TradeModel::Quantity mq{(*q)["name"].value_or(std::string()), (*q)["noise"].value_or(0.0),
-                              (*q)["extrapolated"].value_or(0.0)};
+                              (*q)["extrapolated"].value_or(0.0), {}};
       if (const toml::array* bias = (*q)["bias"].as_array())
-        for (const toml::node& b : *bias) {
-          const toml::table* bt = b.as_table();
-          const std::string knob = bt ? (*bt)["knob"].value_or(std::string()) : "";
-          if (knob.size() > 2 && knob.compare(knob.size() - 2, 2, ".N") == 0 &&
-              (*bt)["power"].value_or(0.0) == 1.0) {
-            mq.has_N = true;
-            mq.c_N = (*bt)["c"].value_or(0.0);
-            mq.c_N_err = (*bt)["err"].value_or(0.0);
-          }
-        }
+        for (const toml::node& b : *bias)
+          if (const toml::table* bt = b.as_table())
+            mq.bias.push_back({(*bt)["knob"].value_or(std::string()),
+                               (*bt)["power"].value_or(1.0), (*bt)["c"].value_or(0.0),
+                               (*bt)["err"].value_or(0.0)});
       m.quantities.push_back(mq);
     }
   return m;
+}
+
+const TradeModel::Term* TradeModel::Quantity::term(std::string_view suffix) const {
+  for (const Term& t : bias)
+    if (t.knob.size() >= suffix.size() &&
+        t.knob.compare(t.knob.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return &t;
+  return nullptr;
+}
+
+std::vector<Bias> model_bias(const TradeModel& m, const cases::Case& c) {
+  std::vector<Bias> out;
+  for (const TradeModel::Quantity& q : m.quantities) {
+    Bias b{q.name};
+    double var = 0;
+    for (const TradeModel::Term& t : q.bias) {
+      const auto k = std::find_if(m.knobs.begin(), m.knobs.end(),
+                                  [&](const TradeModel::Knob& kn) { return kn.key == t.knob; });
+      const double v = knob_value(c, t.knob);
+      if (k == m.knobs.end() || !std::isfinite(v) || !(v > 0)) continue;
+      const double xp = std::pow(k->inverse ? 1.0 / v : v, t.power);
+      b.value += t.c * xp;
+      var += t.err * t.err * xp * xp;
+    }
+    b.err = std::sqrt(var);
+    out.push_back(b);
+  }
+  return out;
 }
 
 const TradeModel::Quantity* TradeModel::quantity(std::string_view name) const {

@@ -189,6 +189,27 @@ TEST(Judge, GradAtMeasuredA) {
   EXPECT_NE(s.message.find("physical range"), std::string::npos) << s.message;
 }
 
+TEST(Judge, ExtrapolatedValuesAgainstTheory) {
+  // With JudgeContext::bias, theory is compared with the measured value less its bias, at the
+  // extrapolated a, the bias's error in the band: an η* 5% above Grad that is all bias passes,
+  // the same η* without the bias fails; a baseline comparison is not extrapolated.
+  auto m = sample();
+  const auto g = th::grad(0.9, 0.29, 3);
+  ASSERT_TRUE(g.physical);
+  m.eta = {g.sol.eta * 1.05, 0.001};
+  gv::JudgeContext ctx;
+  ctx.bias[Quantity::eta] = {g.sol.eta * 0.05, 0.002};
+  ctx.bias[Quantity::a] = {0.01, 0.0};  // measured a 0.30 → extrapolated 0.29
+  const auto v = one(m, rule(Quantity::eta, Reference::grad), ctx);
+  EXPECT_EQ(v.outcome, gv::Outcome::pass) << v.message;
+  EXPECT_NEAR(v.measured, g.sol.eta, 1e-12);
+  EXPECT_NEAR(v.measured_err, std::hypot(0.001, 0.002), 1e-12);
+  EXPECT_NE(v.message.find("extrapolated (trade model)"), std::string::npos) << v.message;
+  ctx.bias.erase(Quantity::eta);
+  EXPECT_EQ(one(m, rule(Quantity::eta, Reference::grad), ctx).outcome, gv::Outcome::fail);
+  EXPECT_EQ(one(m, rule(Quantity::eta, Reference::grad)).outcome, gv::Outcome::fail);
+}
+
 TEST(Judge, NsConventionRescalingIsApplied) {
   // Reference "ns": the measurement (Grad convention) is rescaled to NS's by the vocabulary's
   // powers (SPEC §2: η* ∝ 1/c_η, γ ∝ c_η², a ∝ c_η). A Grad-convention η* = c_η·η*_NS passes at

@@ -96,7 +96,8 @@ TEST(Needs, ParticleNumberFromTheBiasModel) {
   c.dsmc.N = 200000;
   TradeModel m;
   m.method = "dsmc", m.cost_rate = 1e-6;
-  m.quantities = {{"theta_x", 1.6, 1.07, true, 0.3, 3.3}, {"gamma", 1.1, -0.011, true, 2.5, 2.0}};
+  m.quantities = {{"theta_x", 1.6, 1.07, {{"dsmc.N", 1, 0.3, 3.3}}},
+                  {"gamma", 1.1, -0.011, {{"dsmc.N", 1, 2.5, 2.0}}}};
   std::vector<Need> theta = {
       {Need::Kind::error, Quantity::theta_x, 2, 0, 0.03, "theta_x_vs_grad"}};
   // Bias bound 3.6/N against 0.25 × 0.032: every ladder step qualifies, the smallest wins.

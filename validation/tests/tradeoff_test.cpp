@@ -94,6 +94,27 @@ TEST(TradeStudy, ReportAndModelNameEveryKnobAndQuantity) {
   EXPECT_FALSE(load_trade_model(dir, cases::Method::edmd));
 }
 
+TEST(TradeModel, BiasAtACasesSettings) {
+  // Σ c·x^p over the knobs, x = 1/value for inverse knobs, errors in quadrature.
+  TradeModel m;
+  m.method = "dsmc", m.cost_rate = 1e-6;
+  m.knobs = {{"dsmc.dt_per_tcoll", 0.05, 0, false}, {"dsmc.cells_per_mfp", 3, 0, true},
+             {"dsmc.N", 2e4, 0, true}};
+  m.quantities = {{"eta", 7.7, 0.98,
+                   {{"dsmc.dt_per_tcoll", 2, 0.02, 0.008},
+                    {"dsmc.cells_per_mfp", 2, 0.05, 0.003},
+                    {"dsmc.N", 1, 9.0, 14.0}}}};
+  cases::Case c = cases::load_case(std::string(GRANVAL_SOURCE_DIR) + "/cases/system_A.toml");
+  c.dsmc.dt_per_tcoll = 0.2, c.dsmc.cells_per_mfp = 2, c.dsmc.N = 10000;
+  const auto b = model_bias(m, c);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(b[0].value, 0.02 * 0.04 + 0.05 * 0.25 + 9.0 / 1e4, 1e-15);
+  EXPECT_NEAR(b[0].err,
+              std::sqrt(std::pow(0.008 * 0.04, 2) + std::pow(0.003 * 0.25, 2) +
+                        std::pow(14.0 / 1e4, 2)),
+              1e-15);
+}
+
 TEST(TradeModel, EstimateScalesWithNTimeAndKnobs) {
   TradeModel m;
   m.method = "dsmc", m.cost_rate = 1e-6;

@@ -5,9 +5,11 @@
 // run that cannot become steady fails at warmup_max with a clear error.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "granval/cases/load.hpp"
+#include "granval/sim/checkpoint.hpp"
 #include "granval/sim/dsmc.hpp"
 #include "granval/sim/h5io.hpp"
 #include "sim_expect.hpp"
@@ -67,6 +69,41 @@ TEST(DsmcRepro, ResumeEqualsUninterruptedRun) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(ck), std::string::npos) << e.what();
   }
+}
+
+// A checkpoint whose fingerprint matches but whose arrays are corrupted (a NaN velocity, a
+// particle outside the channel, short wall-flux arrays, a negative clock) is refused with a
+// CheckpointMismatch naming the key (issue 13), never used.
+TEST(DsmcRepro, CorruptedCheckpointIsRefused) {
+  const auto c = small_sheared(3);
+  DsmcSimulator s;
+  const std::string ck = tmp_path("dsmc_corrupt.ck.h5", true);
+  RunOptions o = quiet(9, 3000);
+  o.checkpoint_path = ck;
+  o.stop_after_blocks = 2;
+  s.run(c, o);
+  const Checkpoint good = read_checkpoint(ck);
+  o.stop_after_blocks.reset();
+  o.resume = true;
+  const auto refused = [&](auto corrupt, const std::string& key) {
+    Checkpoint k = good;
+    corrupt(k);
+    write_checkpoint(ck, k);
+    try {
+      s.run(c, o);
+      ADD_FAILURE() << key << ": no throw";
+    } catch (const CheckpointMismatch& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  refused([](Checkpoint& k) { k.f64["vx"][7] = std::nan(""); }, "vx[7]");
+  refused([](Checkpoint& k) { k.f64["y"][3] = 1e3; }, "y[3]");
+  refused([](Checkpoint& k) { k.f64["walls_lo"].resize(3); }, "walls_lo");
+  refused([](Checkpoint& k) { k.f64["t"] = {-1.0}; }, "t[0]");
+  refused([](Checkpoint& k) { k.f64["vz"].pop_back(); }, "particle count");
+  // The untouched checkpoint still resumes.
+  write_checkpoint(ck, good);
+  EXPECT_EQ(s.run(c, o).n_blocks, 6);
 }
 
 // d = 2 disks: a sheared heated run reaches steady state with uniform P_xy (layer means within

@@ -37,6 +37,10 @@ struct Preset {
   // is small beside the rules' bands, `blocks` is the least number of sampling blocks, and a
   // run samples until its rules' needs are met. "fixed" (default): N and blocks as given.
   bool accuracy_from_rules = false;
+  // extrapolate = true (issue 12, item 4): rules against theory compare it with the measured
+  // values less the bias the method's trade model gives at the run's settings (Δt, Δx → 0,
+  // N → ∞ for DSMC), the bias's error inside the band (validation/judge.hpp).
+  bool extrapolate = false;
 };
 
 std::vector<Preset> load_presets(const std::string& path);  // throws CaseError

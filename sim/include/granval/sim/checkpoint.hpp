@@ -54,6 +54,14 @@ struct Checkpoint {
   TestBlock get_test_block(const std::string& key) const;
 };
 
+// Checks of restored state (issue 13): an array out of range is refused with a
+// CheckpointMismatch naming the key, the index and the value, never used.
+void require_in(const std::vector<double>& v, double lo, double hi, const std::string& key);
+void require_in(const std::vector<std::int64_t>& v, std::int64_t lo, std::int64_t hi,
+                const std::string& key);
+// Every value finite.
+void require_finite(const std::vector<double>& v, const std::string& key);
+
 void write_checkpoint(const std::string& path, const Checkpoint& c);  // throws runtime_error
 Checkpoint read_checkpoint(const std::string& path);                  // throws runtime_error
 

@@ -4,7 +4,8 @@
 //
 // References (cases::Reference; which ones a quantity allows: cases::info):
 //   grad      theory::grad(α, a_measured, d); skipped outside Grad's physical range. The
-//             reference error propagates a's error, |∂ref/∂a|·σ_a.
+//             reference error propagates a's error, |∂ref/∂a|·σ_a. With JudgeContext::bias,
+//             measured value and a are the extrapolated ones.
 //   ns        Navier–Stokes (SPEC §3) at a_NS = c_η a; the measured value is first rescaled from
 //             Grad's convention to NS's by c_η^eta_power c_λ^lambda_power (SPEC §2, the table).
 //             haff_zeta: ζ*(α) of SPEC §3.
@@ -34,6 +35,11 @@ struct JudgeContext {
   std::optional<std::string> expected_class;          // from the case
   const Baseline* baseline = nullptr;                 // this run's baseline, if any
   std::map<cases::Method, const Measurement*> peers;  // the same case by other methods
+  // Extrapolated values (issue 12, item 4): the trade model's bias at the run's settings
+  // (trade_model.hpp: model_bias). Where given, grad and ns rules compare theory with the
+  // measured value less its bias, the bias's error added in quadrature to the measured one,
+  // and evaluate theory at the extrapolated a. Empty: the measured values.
+  std::map<cases::Quantity, Value> bias;
 };
 
 // The verdicts of the rules of `rules` that apply to `method` and whose id matches `only`

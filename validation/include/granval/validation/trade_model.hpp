@@ -18,19 +18,34 @@ struct TradeModel {
   struct Knob {
     std::string key;
     double ref = 1.0, cost_power = 0.0;
+    bool inverse = false;  // its discretisation variable is 1/value (cells per λ, N)
   };
   std::vector<Knob> knobs;
-  // Per quantity: σ = noise / sqrt(N × sampled time), the extrapolated value, and the 1/N
-  // bias term c/N ± err/N of the particle-number knob (has_N false when the model has none).
+  // Per quantity: σ = noise / sqrt(N × sampled time), the extrapolated value, and the bias
+  // terms c·x^power ± err·x^power, x the knob's discretisation variable.
+  struct Term {
+    std::string knob;
+    double power = 1, c = 0, err = 0;
+  };
   struct Quantity {
     std::string name;
     double noise = 0, extrapolated = 0;
-    bool has_N = false;
-    double c_N = 0, c_N_err = 0;
+    std::vector<Term> bias;
+    const Term* term(std::string_view knob_suffix) const;  // the term of a knob "….N"
   };
   std::vector<Quantity> quantities;
   const Quantity* quantity(std::string_view name) const;
 };
+
+// The bias the model gives each of its quantities at a case's settings, Σ c·x^power ± (the
+// errors in quadrature; their correlation neglected): the correction to Δt, Δx → 0, N → ∞
+// (DSMC), φ → 0, N → ∞ (EDMD), t_c → 0, N → ∞ (LAMMPS). Terms whose knob the case has no
+// number for are left out.
+struct Bias {
+  std::string quantity;
+  double value = 0, err = 0;
+};
+std::vector<Bias> model_bias(const TradeModel& m, const cases::Case& c);
 
 // The model of `method` in dir (dir/<method>.toml); nullopt when there is none. Throws
 // std::runtime_error for a malformed file.
