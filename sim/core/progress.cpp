@@ -21,6 +21,11 @@ void Progress::update(const char* phase, double sim_time, double coll_per_partic
                elapsed > 0 ? sim_time / elapsed : 0.0, 100.0 * fraction, eta);
 }
 
+void Progress::message(const std::string& text) {
+  if (!enabled_) return;
+  std::fprintf(stderr, "%s: %s\n", label_.c_str(), text.c_str());
+}
+
 void Progress::finish(double sim_time, double coll_per_particle) {
   if (!enabled_) return;
   const double elapsed =

@@ -207,6 +207,11 @@ class Driver {
     if (v.fraction > 0)
       expected_blocks_ =
           std::clamp(blocks_done_ / v.fraction, double(blocks_done_), double(capacity_));
+    if (!v.enough && blocks_done_ >= next_note_) {
+      // What holds the run, at block counts growing by 25%.
+      prog_->message("not enough after " + std::to_string(blocks_done_) + " blocks: " + v.note);
+      next_note_ = std::max(blocks_done_ + 1, static_cast<int>(std::ceil(1.25 * blocks_done_)));
+    }
     if (v.enough)
       end_sampling("enough after " + std::to_string(blocks_done_) + " blocks: " + v.note);
     else if (blocks_done_ == capacity_)
@@ -403,6 +408,7 @@ class Driver {
   TestBlock prev_;
   double warmup_time_ = 0, block_duration_ = 0;
   double expected_blocks_ = 0;  // sampling blocks the run is expected to take (progress)
+  int next_note_ = 0;           // the block count at which the check's note is shown next
   std::string stop_;            // why sampling ended (RunMeta::stop)
   double cpu_base_ = 0, wall_base_ = 0, cpu_s_ = 0, wall_s_ = 0;
   std::string steady_text_, last_verdict_ = "(none yet)";

@@ -213,9 +213,19 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
       p.N = N;
       break;
     }
+    // Which needs the model constrains, and which it cannot (no N term for their quantity).
+    std::set<std::string> modelled, unmodelled;
+    for (const Need& n : needs) {
+      const TradeModel::Quantity* q = model->quantity(cases::name(n.quantity));
+      (q && q->term(".N") ? modelled : unmodelled).insert(std::string(cases::name(n.quantity)));
+    }
+    const auto list = [](const std::set<std::string>& v) {
+      return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
+    };
     if (p.N < N0)
-      why = fmt::format("N {} of {}: every modelled 1/N bias <= {} of its allowance", p.N, N0,
-                        kBiasFraction);
+      why = fmt::format("N {} of {}: 1/N bias bounds <= {} of the allowance for {}; no N term "
+                        "in the model for {}",
+                        p.N, N0, kBiasFraction, list(modelled), list(unmodelled));
     else if (why.empty())
       why = "N kept";
   }

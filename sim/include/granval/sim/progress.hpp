@@ -14,6 +14,7 @@ class Progress {
   // fraction: of the whole run, in [0, 1]; phase: "warm-up" or "sampling".
   void update(const char* phase, double sim_time, double coll_per_particle, double fraction);
   void finish(double sim_time, double coll_per_particle);
+  void message(const std::string& text);  // one line "label: text" (when enabled)
 
  private:
   std::string label_;
