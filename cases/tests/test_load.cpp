@@ -514,6 +514,20 @@ TEST(Presets, ScaleResolutionAsDocumented) {
   for (const char* n : {"ci", "default", "release"}) EXPECT_NO_THROW(gc::find_preset(presets, n));
 }
 
+namespace {
+// A presets file of `text` is refused with a message containing `expected`.
+void expect_presets_refused(const std::string& text, const std::string& expected) {
+  const std::string path = testing::TempDir() + "/presets_refused.toml";
+  std::ofstream(path) << text;
+  try {
+    gc::load_presets(path);
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const gc::CaseError& err) {
+    EXPECT_NE(std::string(err.what()).find(expected), std::string::npos) << err.what();
+  }
+}
+}  // namespace
+
 TEST(Presets, AccuracyFromTheRulesAndExtrapolation) {
   // release: accuracy = "rules" and extrapolate = true; ci and default: fixed, measured values.
   const auto presets = gc::load_presets(kDir + "/presets.toml");
@@ -521,16 +535,8 @@ TEST(Presets, AccuracyFromTheRulesAndExtrapolation) {
   EXPECT_TRUE(gc::find_preset(presets, "release").extrapolate);
   EXPECT_FALSE(gc::find_preset(presets, "ci").accuracy_from_rules);
   EXPECT_FALSE(gc::find_preset(presets, "default").extrapolate);
-  std::ofstream(testing::TempDir() + "/presets_acc.toml")
-      << "[x]\ncases = [\"*\"]\naccuracy = \"fast\"\n";
-  try {
-    gc::load_presets(testing::TempDir() + "/presets_acc.toml");
-    FAIL();
-  } catch (const gc::CaseError& err) {
-    EXPECT_NE(std::string(err.what()).find("x.accuracy = \"fast\", expected \"fixed\" or \"rules\""),
-              std::string::npos)
-        << err.what();
-  }
+  expect_presets_refused("[x]\ncases = [\"*\"]\naccuracy = \"fast\"\n",
+                         "x.accuracy = \"fast\", expected \"fixed\" or \"rules\"");
 }
 
 TEST(Presets, ExtraRunsAddMethodsToMatchingCasesOnly) {
@@ -545,18 +551,9 @@ TEST(Presets, ExtraRunsAddMethodsToMatchingCasesOnly) {
   const gc::Case a = gc::apply_preset(gc::load_case(kDir + "/system_A.toml"), p);
   EXPECT_EQ(a.methods, std::vector<gc::Method>{gc::Method::dsmc});
   for (const auto& r : a.rules) EXPECT_NE(r.reference, gc::Reference::dsmc) << r.id;
-  std::ofstream(testing::TempDir() + "/presets.toml")
-      << "[x]\ncases = [\"*\"]\nextra_runs = [\"system_E\"]\n";
-  try {
-    gc::load_presets(testing::TempDir() + "/presets.toml");
-    FAIL();
-  } catch (const gc::CaseError& err) {
-    EXPECT_NE(std::string(err.what())
-                  .find("x.extra_runs = \"system_E\", expected patterns of "
-                        "the form <case>.<method>"),
-              std::string::npos)
-        << err.what();
-  }
+  expect_presets_refused("[x]\ncases = [\"*\"]\nextra_runs = [\"system_E\"]\n",
+                         "x.extra_runs = \"system_E\", expected patterns of the form "
+                         "<case>.<method>");
 }
 
 TEST(Presets, UnknownPresetAndBadScaleAreErrors) {

@@ -168,8 +168,8 @@ class Engine final : public RunMethod {
     rng_.set_state(k.get_rng("rng"));
     diag_.dissipation = k.array("diag_dissipation"), diag_.V4 = k.array("diag_V4");
     diag_.t_start = k.array("diag_t_start"), diag_.t_end = k.array("diag_t_end");
-    for (const char* key : {"diag_dissipation", "diag_V4", "diag_t_start", "diag_t_end"})
-      require_finite(k.array(key), key);
+    require_finite(diag_.dissipation, "diag_dissipation"), require_finite(diag_.V4, "diag_V4");
+    require_finite(diag_.t_start, "diag_t_start"), require_finite(diag_.t_end, "diag_t_end");
     rebin_pending_ = true;
   }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -26,6 +27,32 @@ namespace granval::validation {
 
 namespace fs = std::filesystem;
 using cases::Method;
+
+namespace {
+
+// Whether a case is a member of a sweep (named or grid member).
+bool member_of(const cases::Sweep& s, const std::string& name) {
+  return std::find(s.members.begin(), s.members.end(), name) != s.members.end() ||
+         std::any_of(s.grid_cases.begin(), s.grid_cases.end(),
+                     [&](const cases::Case& c) { return c.name == name; });
+}
+
+// The trade model of every method (validation/trade_models), nullopt where there is none.
+using Models = std::array<std::optional<TradeModel>, cases::kMethodCount>;
+Models load_models(const std::string& dir) {
+  Models m;
+  if (dir.empty()) return m;
+  for (Method k : {Method::dsmc, Method::edmd, Method::lammps})
+    m[static_cast<int>(k)] = load_trade_model(dir, k);
+  return m;
+}
+
+// The blocks a run is expected to sample: the preset's, or its accuracy plan's expectation.
+int planned_blocks(const RunRecord& r) {
+  return r.accuracy ? r.accuracy->expected_blocks : r.c.sampling.blocks;
+}
+
+}  // namespace
 
 int exit_status(const ValidationReport& r) {
   int judged = 0, skipped = 0;
@@ -124,18 +151,12 @@ Plan Harness::plan() const {
     }
   }
   if (preset.accuracy_from_rules) {
-    std::optional<TradeModel> models[cases::kMethodCount];
-    for (Method m : {Method::dsmc, Method::edmd, Method::lammps})
-      if (!o_.trade_models_dir.empty())
-        models[static_cast<int>(m)] = load_trade_model(o_.trade_models_dir, m);
+    const Models models = load_models(o_.trade_models_dir);
     std::vector<RunRecord> read;
     for (RunRecord& r : plan.runs) {
       std::vector<const cases::Sweep*> in;
       for (const cases::Sweep& sw : plan.sweeps)
-        if (std::find(sw.members.begin(), sw.members.end(), r.c.name) != sw.members.end() ||
-            std::any_of(sw.grid_cases.begin(), sw.grid_cases.end(),
-                        [&](const cases::Case& g) { return g.name == r.c.name; }))
-          in.push_back(&sw);
+        if (member_of(sw, r.c.name)) in.push_back(&sw);
       std::vector<std::string> free;  // rules that read the run but need nothing of it
       r.needs = needs_of(r.c, r.method, preset.name, in, o_.rules, &free);
       if (r.needs.empty() && free.empty()) {
@@ -205,15 +226,8 @@ void Harness::execute_one(RunRecord& r) const {
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-namespace {
-// The blocks a run is expected to sample: the preset's, or its accuracy plan's expectation.
-int planned_blocks(const RunRecord& r) {
-  return r.accuracy ? r.accuracy->expected_blocks : r.c.sampling.blocks;
-}
-}  // namespace
-
 void Harness::estimate(Plan& plan) const {
-  std::map<cases::Method, std::optional<TradeModel>> models;
+  const Models models = load_models(o_.trade_models_dir);
   for (RunRecord& r : plan.runs) {
     r.estimate_cpu_s = std::numeric_limits<double>::quiet_NaN();
     r.estimate_from = "no estimate";
@@ -238,13 +252,11 @@ void Harness::estimate(Plan& plan) const {
         // an unreadable stored run: estimate from the model
       }
     }
-    if (!models.count(r.method) && !o_.trade_models_dir.empty())
-      models[r.method] = load_trade_model(o_.trade_models_dir, r.method);
-    if (models[r.method]) {
+    if (const auto& model = models[static_cast<int>(r.method)]) {
       cases::Case planned = r.c;
       planned.sampling.blocks = planned_blocks(r);
-      r.estimate_cpu_s = estimate_cpu(*models[r.method], planned, r.method);
-      r.estimate_from = "trade model " + fs::path(models[r.method]->source).filename().string();
+      r.estimate_cpu_s = estimate_cpu(*model, planned, r.method);
+      r.estimate_from = "trade model " + fs::path(model->source).filename().string();
     }
   }
 }
@@ -295,6 +307,7 @@ ValidationReport Harness::judge(Plan& plan) const {
   ValidationReport rep;
   rep.preset = plan.preset.name;
   rep.convention = kConvention;
+  const Models models = plan.preset.extrapolate ? load_models(o_.trade_models_dir) : Models{};
   for (RunRecord& r : plan.runs) {
     if (r.peer_only) continue;  // a reference only: its own rules are not selected
     std::vector<Verdict>& out = r.verdicts;
@@ -313,22 +326,15 @@ ValidationReport Harness::judge(Plan& plan) const {
     ctx.baseline = baseline ? &*baseline : nullptr;
     for (const RunRecord& p : plan.runs)
       if (&p != &r && p.c.name == r.c.name && p.measurement) ctx.peers[p.method] = &*p.measurement;
-    if (plan.preset.extrapolate && !o_.trade_models_dir.empty())
-      if (const auto model = load_trade_model(o_.trade_models_dir, r.method))
-        for (const Bias& b : model_bias(*model, r.c))
-          if (const auto q = cases::quantity_from_name(b.quantity))
-            ctx.bias[*q] = {b.value, b.err};
+    if (const auto& model = models[static_cast<int>(r.method)])
+      for (const Bias& b : model_bias(*model, r.c))
+        if (const auto q = cases::quantity_from_name(b.quantity)) ctx.bias[*q] = {b.value, b.err};
     out = validation::judge(*r.measurement, r.method, r.c.rules, ctx, o_.rules);
   }
   for (const cases::Sweep& s : plan.sweeps) {
     std::map<Method, std::vector<SweepMember>> by_method;
-    const auto member = [&](const std::string& name) {
-      return std::find(s.members.begin(), s.members.end(), name) != s.members.end() ||
-             std::any_of(s.grid_cases.begin(), s.grid_cases.end(),
-                         [&](const cases::Case& c) { return c.name == name; });
-    };
     for (const RunRecord& r : plan.runs)
-      if (member(r.c.name) && !r.peer_only)
+      if (member_of(s, r.c.name) && !r.peer_only)
         by_method[r.method].push_back({r.c.name, r.c.physics.alpha, r.c.physics.T_ratio,
                                        r.measurement ? &*r.measurement : nullptr});
     const std::size_t n = s.members.empty() ? s.grid_cases.size() : s.members.size();

@@ -152,19 +152,24 @@ sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
 }
 
 std::function<sim::RunOptions::SamplingCheck(const sim::LayerProfiles&)> needs_check(
-    std::vector<Need> needs, int max_blocks) {
+    std::vector<Need> needs, int max_blocks, bool project) {
   struct State {
     int next = 0;
     sim::RunOptions::SamplingCheck last;
   };
   auto st = std::make_shared<State>();
-  return [needs = std::move(needs), max_blocks, st](const sim::LayerProfiles& p) {
+  return [needs = std::move(needs), max_blocks, project, st](const sim::LayerProfiles& p) {
     const int b = p.n_blocks;
     if (b < st->next && b < max_blocks) return st->last;
-    st->last = check_needs(p, needs, max_blocks);
+    st->last = check_needs(p, needs, project ? max_blocks : 0);
     st->next = std::max(b + 1, static_cast<int>(std::ceil(1.1 * b)));
     return st->last;
   };
+}
+
+std::string AccuracyPlan::summary() const {
+  return fmt::format("{}; blocks {} … {}; needs: {}", why, min_blocks, max_blocks,
+                     needs.empty() ? "none (sampling stops at the least blocks)" : needs);
 }
 
 AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vector<Need>& needs,
@@ -222,7 +227,9 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
     const auto list = [](const std::set<std::string>& v) {
       return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
     };
-    if (p.N < N0)
+    if (p.N < N0 && modelled.empty())
+      why = fmt::format("N {} of {}: no N term in the model for {}", p.N, N0, list(unmodelled));
+    else if (p.N < N0)
       why = fmt::format("N {} of {}: 1/N bias bounds <= {} of the allowance for {}; no N term "
                         "in the model for {}",
                         p.N, N0, kBiasFraction, list(modelled), list(unmodelled));
@@ -254,8 +261,8 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
                               : fmt::format("σ_{} for {}", cases::name(n.quantity), n.rule);
     if (seen.insert(t).second) list += (list.empty() ? "" : "; ") + t;
   }
-  p.summary = fmt::format("{}; blocks {} … {}; needs: {}", why, p.min_blocks, p.max_blocks,
-                          list.empty() ? "none (sampling stops at the least blocks)" : list);
+  p.why = why;
+  p.needs = list;
   return p;
 }
 

@@ -165,7 +165,7 @@ std::string markdown_report(const ValidationReport& r, const std::vector<std::st
       if (c.accuracy) {
         const Measured* m = measured_of(c);
         o << fmt::format("| {} | {} | {} | {} |\n", c.c.name, cases::name(c.method),
-                         c.accuracy->summary, m ? m->stop : (c.error.empty() ? "–" : c.error));
+                         c.accuracy->summary(), m ? m->stop : (c.error.empty() ? "–" : c.error));
       }
   }
   o << "\n## Transport coefficients (Grad convention)\n\n| case | method | η* | λ* | φ* | θ_x | "

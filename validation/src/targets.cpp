@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "granval/validation/measurement.hpp"
-#include "granval/validation/needs.hpp"
 
 namespace granval::validation {
 
@@ -48,12 +47,11 @@ std::vector<TargetResult> target_results(const Measured& m, const std::vector<Ta
   return out;
 }
 
-sim::RunOptions::SamplingCheck check_targets(const sim::LayerProfiles& so_far,
-                                             const std::vector<Target>& targets) {
+std::vector<Need> target_needs(const std::vector<Target>& targets) {
   std::vector<Need> needs;
   for (const Target& t : targets)
     needs.push_back({Need::Kind::error, t.quantity, 1.0, t.err, 0.0, "--target"});
-  return check_needs(so_far, needs);
+  return needs;
 }
 
 }  // namespace granval::validation

@@ -127,9 +127,7 @@ int run_case(const RunArgs& a) {
   opt.progress = !a.quiet;
   opt.max_cpu_s = a.max_cpu;
   if (!targets.empty()) {
-    opt.check = [&](const sim::LayerProfiles& so_far) {
-      return validation::check_targets(so_far, targets);
-    };
+    opt.check = validation::needs_check(validation::target_needs(targets), a.max_blocks, false);
     opt.max_blocks = a.max_blocks;
   }
   if (a.resume && !std::filesystem::exists(a.checkpoint))
@@ -164,7 +162,7 @@ int run_case(const RunArgs& a) {
   }
   if (!met)
     std::fprintf(stderr, "granval run: target not met: %s\n",
-                 validation::check_targets(p, targets).note.c_str());
+                 validation::check_needs(p, validation::target_needs(targets)).note.c_str());
   return met ? 0 : kTargetNotMet;
 }
 

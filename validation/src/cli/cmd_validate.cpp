@@ -185,13 +185,14 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
     for (const auto& r : plan.runs) {
       std::fprintf(stderr, "  %-32s %8.0f CPU-s  (%s)\n", r.key().c_str(), r.estimate_cpu_s,
                    r.estimate_from.c_str());
-      if (r.accuracy) std::fprintf(stderr, "      %s\n", r.accuracy->summary.c_str());
+      if (r.accuracy) std::fprintf(stderr, "      %s\n", r.accuracy->summary().c_str());
     }
   } else {
-    std::map<std::string, int> plans;  // accuracy plans without the rule list
+    std::map<std::string, int> plans;  // accuracy plans without the needs
     for (const auto& r : plan.runs)
-      if (r.accuracy) ++plans[r.key().substr(r.key().rfind('.') + 1) + ": " +
-                              r.accuracy->summary.substr(0, r.accuracy->summary.find("; needs"))];
+      if (r.accuracy)
+        ++plans[fmt::format("{}: {}; blocks {} … {}", cases::name(r.method), r.accuracy->why,
+                            r.accuracy->min_blocks, r.accuracy->max_blocks)];
     for (const auto& [what, n] : plans) std::fprintf(stderr, "  %4d runs: %s\n", n, what.c_str());
     std::map<std::string, std::pair<int, double>> by;
     for (const auto& r : plan.runs) {

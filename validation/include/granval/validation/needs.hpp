@@ -55,10 +55,11 @@ std::vector<Need> needs_of(const cases::Case& c, cases::Method method, const std
 // stops when the needs that can be met are.
 sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
                                            const std::vector<Need>& needs, int max_blocks = 0);
-// The check the harness runs with: check_needs at block counts growing by 10% or more (the
-// reduction of B blocks costs O(B²)), the last answer in between.
+// The check runs use (harness, granval run --target): check_needs at block counts growing by
+// 10% or more and at max_blocks (the reduction of B blocks costs O(B²)), the last answer in
+// between; with `project`, needs beyond max_blocks no longer hold the run (check_needs).
 std::function<sim::RunOptions::SamplingCheck(const sim::LayerProfiles&)> needs_check(
-    std::vector<Need> needs, int max_blocks);
+    std::vector<Need> needs, int max_blocks, bool project = true);
 
 // The accuracy plan of one run of a preset with accuracy = "rules".
 struct AccuracyPlan {
@@ -68,7 +69,10 @@ struct AccuracyPlan {
   // The blocks the model's noise (σ = noise/sqrt(N·t)) says the error needs take, within
   // [min_blocks, max_blocks]; sign needs count as min_blocks (|x| is unknown before the run).
   int expected_blocks = 0;
-  std::string summary;  // one line: N and why, the needs
+  std::string why;    // why this N
+  std::string needs;  // the needs, "; "-separated ("" = none)
+  // One line: why, the block range, the needs.
+  std::string summary() const;
 };
 // N: the smallest of the preset's N × {1/100, 1/50, 1/20, 1/10, 1/5, 1/2, 1}, not below n_min
 // and accepted by the case's limits, whose model bias (|c| + err)/N is at most kBiasFraction·τ

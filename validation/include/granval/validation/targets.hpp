@@ -11,6 +11,7 @@
 #include "granval/cases/vocabulary.hpp"
 #include "granval/sim/simulator.hpp"
 #include "granval/validation/measure.hpp"
+#include "granval/validation/needs.hpp"
 
 namespace granval::validation {
 
@@ -30,8 +31,8 @@ struct TargetResult {
 };
 std::vector<TargetResult> target_results(const Measured& m, const std::vector<Target>& targets);
 
-// The check of sim::RunOptions for these targets ("σ_gamma 7.1e-4 > 5e-4" in its note).
-sim::RunOptions::SamplingCheck check_targets(const sim::LayerProfiles& so_far,
-                                             const std::vector<Target>& targets);
+// The targets as needs (needs.hpp: σ ≤ target), for check_needs and needs_check
+// ("σ_gamma 7.1e-4 > 5e-4" in the check's note).
+std::vector<Need> target_needs(const std::vector<Target>& targets);
 
 }  // namespace granval::validation
