@@ -31,6 +31,7 @@ inline constexpr double kMaxSolidFraction = 0.45;     // LAMMPS's lattice start
 inline constexpr double kMaxSolidFractionEdmd = 0.3;  // EDMD's random sequential insertion
 inline constexpr double kMaxWarmup = 1e6;             // warmup_max, time units
 inline constexpr double kMinBlockTime = 1e-3, kMaxBlockTime = 1e5;
+inline constexpr double kMinCpu = 1, kMaxCpu = 1e7;  // sampling.max_cpu, CPU seconds
 inline constexpr double kMaxPasses = 1e6;     // warmup_max / block_time: driver passes, at most
 inline constexpr double kMaxSnapshots = 1e4;  // block_time / sample_interval, at most
 // sample_interval <= block_time / kTestSubBlocks: each sub-block of a steady-state test

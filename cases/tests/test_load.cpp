@@ -336,6 +336,12 @@ TEST(CaseLimits, SampleInterval) {
                "sampling.sample_interval = 1e-09, expected 0 (method default) or");
 }
 
+TEST(CaseLimits, MaxCpu) {
+  expect_limit("blocks = 16", {"blocks = 16\nmax_cpu = 1", "blocks = 16\nmax_cpu = 1e7"},
+               "blocks = 16\nmax_cpu = 0", "sampling.max_cpu = 0, expected 1 <= max_cpu <= 1e+07");
+  expect_limit("blocks = 16", {}, "blocks = 16\nmax_cpu = inf", "sampling.max_cpu = inf");
+}
+
 TEST(CaseLimits, CellsPerMfp) {
   expect_limit("N = 20000", {"N = 20000\ncells_per_mfp = 0.01", "N = 20000\ncells_per_mfp = 100"},
                "N = 20000\ncells_per_mfp = 0.0099",

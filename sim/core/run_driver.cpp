@@ -227,7 +227,8 @@ class Driver {
   // The CPU budget is spent: sampling ends with the blocks there are, or the run fails.
   // at_boundary: between passes (a checkpoint may be written), else inside one (none).
   void budget_spent(bool at_boundary = true) {
-    const std::string budget = "CPU budget of " + format_g(opt_.max_cpu_s) + " s";
+    const std::string budget = "CPU budget of " + format_g(opt_.max_cpu_s) + " s" +
+                               (opt_.max_cpu_s == c_.sampling.max_cpu ? " (sampling.max_cpu)" : "");
     if (phase_ == Phase::sampling && blocks_done_ >= 2) {
       end_sampling(budget + " reached after " + std::to_string(blocks_done_) + " blocks");
       return;
@@ -454,7 +455,10 @@ LayerProfiles run_driver(const cases::Case& c, const RunOptions& opt, const Meth
   if (!(opt.checkpoint_every_s >= 0))
     throw std::invalid_argument(
         "RunOptions::checkpoint_every_s = " + format_g(opt.checkpoint_every_s) + ", expected >= 0");
-  return Driver(c, opt, setup, method).run();
+  // The case's own budget (sampling.max_cpu) unless the caller names one (--max-cpu).
+  RunOptions o = opt;
+  if (!(o.max_cpu_s > 0)) o.max_cpu_s = c.sampling.max_cpu;
+  return Driver(c, o, setup, method).run();
 }
 
 }  // namespace granval::sim

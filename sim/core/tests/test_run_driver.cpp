@@ -394,3 +394,21 @@ TEST(Driver, CpuBudgetStopsAPassOfTheWarmUp) {
   EXPECT_EQ(slow.saves, 0);
   EXPECT_FALSE(std::filesystem::exists(o.checkpoint_path));
 }
+
+TEST(Driver, TheCasesOwnCpuBudgetAppliesWhenTheCallerNamesNone) {
+  // sampling.max_cpu is every run's budget (issue 13, item 6): with RunOptions::max_cpu_s = 0
+  // the case's 0.3 s stops the 3 s warm-up segment, and the message names the case key.
+  SlowToy slow(3.0);
+  cases::Case c = toy_case();
+  c.sampling.max_cpu = 0.3;
+  try {
+    MethodSetup s = method_setup("slow", c, 1.0, 30);
+    run_driver(c, quiet(1), s, slow);
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("CPU budget of 0.3 s (sampling.max_cpu) spent at t = 0 "
+                                         "during the warm-up"),
+              std::string::npos)
+        << e.what();
+  }
+}

@@ -192,7 +192,8 @@ Command add_run(CLI::App& app) {
                   "sample until these standard errors are reached: gamma=5e-4[,eta=0.005,…] "
                   "(exit 3 if not)");
   sub->add_option("--max-cpu", args->max_cpu,
-                  "CPU budget in seconds (0: none): sampling ends with the blocks it has");
+                  "CPU budget in seconds (0: the case's sampling.max_cpu, 4 h unless set): sampling "
+                  "ends with the blocks it has");
   sub->add_option("--max-blocks", args->max_blocks, "with --target: at most this many blocks")
       ->capture_default_str();
   return {sub, [args]() { return run_case(*args); }};

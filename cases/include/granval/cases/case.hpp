@@ -35,6 +35,11 @@ struct Sampling {
   double warmup_max = 2000.0;    // give up (error) if not steady by then
   double block_time = 50.0;      // duration of one sampling block
   double sample_interval = 0.0;  // time between snapshots; 0 = method default
+  // CPU seconds one run may take (thread CPU time; `granval run --max-cpu` replaces it): 4 h,
+  // above every run of the release preset at its rules' needs (bench/RESULTS.md), far below
+  // the days an unbounded case would take. Reached while sampling, the run ends with the blocks
+  // it has; before, it stops with a message naming the budget.
+  double max_cpu = 14400.0;
   // The gas a walls case starts from: the Couette–Fourier state of theory::couette_state
   // (SPEC §5 profiles with Grad's γ; a warm start) or uniform density with T and u_x linear
   // between the walls. Without walls the start is uniform either way.

@@ -41,8 +41,9 @@ struct RunOptions {
   };
   std::function<SamplingCheck(const LayerProfiles&)> check;
   int max_blocks = 0;  // with check: at most this many blocks (>= sampling.blocks)
-  // A CPU budget in seconds (0: none). Reached while sampling, the run ends with the blocks it
-  // has (at least 2; RunMeta::stop says so); reached before, it fails with a clear message.
+  // A CPU budget in seconds (0: the case's sampling.max_cpu). Reached while sampling, the run
+  // ends with the blocks it has (at least 2; RunMeta::stop says so); reached before, it fails
+  // with a clear message.
   double max_cpu_s = 0.0;
 };
 
