@@ -474,6 +474,26 @@ void check(const Case& c, const Checker& k) {
                 " (edmd.N = " + std::to_string(c.edmd.N) + ", physics.h = " + fmt_num(ph.h) +
                 "; the EDMD box's periodic sides hold 3 sigma)");
   }
+  // LAMMPS's lattice start: N atoms in cells wider than 1.05 σ, the most that fit across the
+  // gap h and the periodic side L (σ = 6√2 φ, L = σ sqrt(√2 π N / h) for d = 3; σ = 8√2 φ/π,
+  // L = 2√2 N σ / h for d = 2; lengths in λ̄). System A's h = 15 at N = 2000: φ <= 0.42.
+  const bool lammps =
+      std::find(c.methods.begin(), c.methods.end(), Method::lammps) != c.methods.end();
+  if (lammps && std::isfinite(ph.solid_fraction) && ph.solid_fraction > 0 && ph.h > 0) {
+    const double N = static_cast<double>(c.lammps.N);
+    const double sigma = ph.d == 3 ? 6.0 * std::numbers::sqrt2 * ph.solid_fraction
+                                   : 8.0 * std::numbers::sqrt2 * ph.solid_fraction / std::numbers::pi;
+    const double L = ph.d == 3 ? sigma * std::sqrt(std::numbers::sqrt2 * std::numbers::pi * N / ph.h)
+                               : 2.0 * std::numbers::sqrt2 * N * sigma / ph.h;
+    const std::int64_t across = lattice_cells_across(L, sigma);
+    const std::int64_t cells =
+        (ph.d == 3 ? across * across : across) * lattice_cells_across(ph.h, sigma);
+    if (cells < c.lammps.N)
+      k.bad("physics.solid_fraction", fmt_num(ph.solid_fraction),
+            "a solid fraction whose lattice start holds lammps.N = " + std::to_string(c.lammps.N) +
+                " atoms (" + std::to_string(cells) + " cells wider than 1.05 sigma = " +
+                fmt_num(kLatticeCell * sigma) + " fit the box of h = " + fmt_num(ph.h) + ")");
+  }
   if (edmd && ph.d == 2 && 2.0 * std::numbers::sqrt2 * static_cast<double>(c.edmd.N) < 3.0 * ph.h)
     k.bad("edmd.N", std::to_string(c.edmd.N),
           "N >= 3 h / (2 sqrt(2)) = " + fmt_num(3.0 * ph.h / (2.0 * std::numbers::sqrt2)) +

@@ -283,6 +283,20 @@ TEST(CaseLimits, SolidFraction) {
                "physics.solid_fraction = 0.46, expected 0.0001 <= solid_fraction <= 0.45");
 }
 
+TEST(CaseLimits, SolidFractionWithLammps) {
+  // LAMMPS's lattice start holds N = 2000 atoms (the default) at h = 15 up to phi = 0.4209,
+  // where the gap holds 4 cells wider than 1.05 sigma (23 x 23 x 4 = 2116); above, 3 (1587).
+  const std::string with = replace(kGood, "methods = [\"dsmc\"]", "methods = [\"lammps\"]");
+  EXPECT_EQ(error_of(replace(with, "h = 15.0", "h = 15.0\nsolid_fraction = 0.42")), "");
+  EXPECT_EQ(error_of(replace(kGood, "h = 15.0", "h = 15.0\nsolid_fraction = 0.43")), "");
+  const std::string e = error_of(replace(with, "h = 15.0", "h = 15.0\nsolid_fraction = 0.43"));
+  EXPECT_NE(e.find("physics.solid_fraction = 0.43, expected a solid fraction whose lattice start "
+                   "holds lammps.N = 2000 atoms (1587 cells wider than 1.05 sigma = 3.8311 fit "
+                   "the box of h = 15)"),
+            std::string::npos)
+      << e;
+}
+
 TEST(CaseLimits, SolidFractionWithEdmd) {
   // EDMD's random sequential insertion: 0.3 at most, only when the case runs EDMD.
   const std::string with = replace(kGood, "methods = [\"dsmc\"]", "methods = [\"dsmc\", \"edmd\"]");

@@ -97,25 +97,32 @@ class Method final : public RunMethod {
     const bool d3 = c_.physics.d == 3;
     const double a = d3 ? std::cbrt(setup_.area * g.h / static_cast<double>(N_))
                         : std::sqrt(setup_.area * g.h / static_cast<double>(N_));
-    const int nx = std::max(1, static_cast<int>(std::ceil(L_ / a)));
-    const int nz = d3 ? nx : 1;
-    int ny = std::max(1, static_cast<int>(std::ceil(g.h / a)));
-    while (static_cast<std::int64_t>(nx) * ny * nz < N_) ++ny;
+    std::int64_t nx = std::max(1, static_cast<int>(std::ceil(L_ / a)));
+    std::int64_t nz = d3 ? nx : 1;
+    std::int64_t ny = std::max(1, static_cast<int>(std::ceil(g.h / a)));
+    while (nx * ny * nz < N_) ++ny;
+    const double cell = cases::kLatticeCell * sigma_;
+    if (std::min({L_ / nx, g.h / ny, d3 ? L_ / nz : L_}) <= cell) {
+      // Dense gas in a narrow gap: the most cells wider than 1.05 σ on each side (the loader
+      // admits only cases where N atoms fit them, cases::lattice_cells_across).
+      nx = cases::lattice_cells_across(L_, sigma_);
+      nz = d3 ? nx : 1;
+      ny = cases::lattice_cells_across(g.h, sigma_);
+      if (nx * ny * nz < N_)
+        throw std::runtime_error(
+            "lammps: case " + c_.name + ": no lattice start: " + std::to_string(nx * ny * nz) +
+            " cells wider than " + format_g(cell) + " for N = " + std::to_string(N_) +
+            " (physics.solid_fraction = " + format_g(c_.physics.solid_fraction) + " too large)");
+    }
     const double cx = L_ / nx, cy = g.h / ny, cz = d3 ? L_ / nz : L_;
-    if (std::min({cx, cy, cz}) <= 1.05 * sigma_)
-      throw std::runtime_error(
-          "lammps: case " + c_.name + ": no lattice start: cells of " +
-          format_g(std::min({cx, cy, cz})) + " for spheres of " + format_g(sigma_) +
-          " (physics.solid_fraction = " + format_g(c_.physics.solid_fraction) + " too large)");
     std::vector<std::int64_t> cells(static_cast<std::size_t>(nx) * ny * nz);
     for (std::size_t i = 0; i < cells.size(); ++i) cells[i] = static_cast<std::int64_t>(i);
     for (std::size_t i = cells.size() - 1; i > 0; --i) std::swap(cells[i], cells[rng.below(i + 1)]);
     std::vector<double> xs(3 * N_), vs(3 * N_);
     for (std::int64_t i = 0; i < N_; ++i) {
       const std::int64_t k = cells[i];
-      const int ix = static_cast<int>(k % nx), iz = static_cast<int>((k / nx) % nz);
-      const int iy = static_cast<int>(k / (static_cast<std::int64_t>(nx) * nz));
-      const auto jit = [&](double cell) { return (rng.uniform() - 0.5) * (cell - 1.05 * sigma_); };
+      const auto ix = k % nx, iz = (k / nx) % nz, iy = k / (nx * nz);
+      const auto jit = [&](double w) { return (rng.uniform() - 0.5) * (w - cell); };
       const double y = g.y_lo + (iy + 0.5) * cy + jit(cy);
       xs[3 * i] = (ix + 0.5) * cx + jit(cx);
       xs[3 * i + 1] = y;

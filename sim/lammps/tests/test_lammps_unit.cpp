@@ -12,6 +12,7 @@
 #include <string>
 
 #include "granval/cases/case.hpp"
+#include "granval/cases/load.hpp"
 #include "granval/sim/geometry.hpp"
 #include "granval/sim/lammps.hpp"
 #include "granval/sim/simulator.hpp"
@@ -385,6 +386,29 @@ TEST(LammpsDriver, ResumeDuringSteadyStateTests) {
   EXPECT_EQ(verdict_time(full.meta.steady_state),
             "steady at t = 7.98295 after 4 test blocks of 1.99574");
   testkit::expect_identical(r, full);
+}
+
+TEST(LammpsDriver, DenseGasInANarrowGapStartsFromTheDensestLattice) {
+  // h = 5 λ̄ at φ = 0.2 is 2.95 σ: the first lattice guess (cells of the mean spacing, rounded
+  // up) is too fine across the gap, and the start falls back to the most cells wider than
+  // 1.05 σ (2 across h). The loader's limit (cases::lattice_cells_across) admits this case;
+  // one short block runs, and the atoms start in the channel, no two closer than σ.
+  cases::Case c = short_couette({.blocks = 2, .warmup_min = 0.0, .block_time = 0.05, .N = 200});
+  c.physics.solid_fraction = 0.2;
+  c.lammps.contact_time = 0.1 * 6.0 * std::numbers::sqrt2 * c.physics.solid_fraction;
+  c.methods = {cases::Method::lammps};
+  ASSERT_NO_THROW(cases::check_case(c));
+  const LayerProfiles p = make_lammps()->run(c, quiet(5));
+  EXPECT_EQ(p.n_blocks, 2);
+  c.physics.solid_fraction = 0.45;  // 1 × 12 × 12 = 144 cells for 200: refused at load
+  try {
+    cases::check_case(c);
+    FAIL() << "accepted";
+  } catch (const cases::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds lammps.N = 200 atoms (144 cells"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

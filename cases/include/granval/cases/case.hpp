@@ -4,6 +4,7 @@
 // reads rules and expected_class.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -123,6 +124,15 @@ struct Case {
 // Particles per method, at most (cases/README.md): beyond it a run cannot fit this project's
 // machines (2 cores, 24 GiB; DSMC holds about 70 bytes per particle, EDMD and LAMMPS more).
 inline constexpr std::int64_t kMaxParticles = 100000000;
+
+// LAMMPS's lattice start: cells wider than kLatticeCell diameters, so the most cells across a
+// side of length `side` is ceil(side / (kLatticeCell σ)) − 1 (0: none). One definition for the
+// simulator's lattice and the loader's check that N atoms fit (cases/README.md, "Limits").
+inline constexpr double kLatticeCell = 1.05;
+inline std::int64_t lattice_cells_across(double side, double sigma) {
+  const double k = std::ceil(side / (kLatticeCell * sigma));
+  return k >= 2 && k < 1e12 ? static_cast<std::int64_t>(k) - 1 : 0;
+}
 
 // The particle number of a method's settings.
 inline std::int64_t particles(const Case& c, Method m) {
