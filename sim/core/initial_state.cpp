@@ -16,7 +16,8 @@ constexpr int kGrid = 2048;  // tabulation of n, T, u across the gap (linear int
 InitialState::InitialState(const Geometry& g, cases::Sampling::Start start) : g_(g) {
   T_.assign(kGrid + 1, 1.0);
   u_.assign(kGrid + 1, 0.0);
-  std::vector<double> n(kGrid + 1, 1.0);
+  std::vector<double>& n = n_;
+  n.assign(kGrid + 1, 1.0);
   const auto y_at = [&](int i) { return g.y_lo + g.h * i / kGrid; };
   text_ = "uniform gas at rest, T = 1 (no walls)";
   if (g.walls) {
@@ -42,7 +43,9 @@ InitialState::InitialState(const Geometry& g, cases::Sampling::Start start) : g_
   // Cumulative distribution of the heights (trapezoids), normalised to 1.
   cdf_.assign(kGrid + 1, 0.0);
   for (int i = 1; i <= kGrid; ++i) cdf_[i] = cdf_[i - 1] + 0.5 * (n[i - 1] + n[i]);
+  const double mean = cdf_.back() / kGrid;
   for (double& c : cdf_) c /= cdf_.back();
+  for (double& x : n) x /= mean;
 }
 
 double InitialState::interp(const std::vector<double>& f, double y) const {
@@ -56,6 +59,9 @@ double InitialState::T(double y) const {
 }
 double InitialState::u(double y) const {
   return interp(u_, y);
+}
+double InitialState::n(double y) const {
+  return interp(n_, y);
 }
 
 double InitialState::draw_y(Rng& rng) const {

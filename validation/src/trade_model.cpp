@@ -6,7 +6,11 @@
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <numbers>
 #include <toml++/toml.h>
+
+#include "granval/sim/geometry.hpp"
+#include "granval/sim/initial_state.hpp"
 
 namespace granval::validation {
 
@@ -29,6 +33,7 @@ std::optional<TradeModel> load_trade_model(const std::string& dir, cases::Method
   m.commit = t["commit"].value_or(std::string());
   m.date = t["date"].value_or(std::string());
   m.cost_rate = t["cost_rate"].value_or(0.0);
+  m.collision_rate = t["collision_rate"].value_or(0.0);
   if (m.method != cases::name(method) || !(m.cost_rate > 0) || !std::isfinite(m.cost_rate))
     throw std::runtime_error(path + ": expected method = \"" + std::string(cases::name(method)) +
                              "\" and cost_rate > 0");
@@ -100,8 +105,26 @@ double knob_value(const cases::Case& c, const std::string& key) {
   if (key == "edmd.N") return static_cast<double>(c.edmd.N);
   if (key == "lammps.N") return static_cast<double>(c.lammps.N);
   if (key == "physics.solid_fraction") return c.physics.solid_fraction;
-  if (key == "lammps.contact_time" && c.lammps.contact_time > 0) return c.lammps.contact_time;
+  if (key == "lammps.contact_time") return sim::lammps_contact_time(c);
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+double collision_rate(const cases::Case& c) {
+  // The steady state as the theory start has it (whatever the case's own start), on a grid.
+  const sim::Geometry g = sim::make_geometry(c.physics, 1.0);
+  const sim::InitialState st(g, cases::Sampling::Start::theory);
+  const double cbar = c.physics.d == 3 ? std::sqrt(8.0 / std::numbers::pi)
+                                       : std::sqrt(std::numbers::pi / 2.0);
+  double nu = 0;
+  for (int i = 0; i <= 256; ++i) {
+    const double y = g.y_lo + g.h * i / 256.0;
+    nu = std::max(nu, cbar * std::sqrt(st.T(y)) * st.n(y));
+  }
+  return nu;
+}
+
+double rate_ratio(const TradeModel& m, const cases::Case& c) {
+  return m.collision_rate > 0 ? collision_rate(c) / m.collision_rate : 1.0;
 }
 
 double expected_sim_time(const cases::Case& c) {
@@ -116,6 +139,9 @@ double estimate_cpu(const TradeModel& m, const cases::Case& c, cases::Method met
     const double v = knob_value(c, k.key);
     if (std::isfinite(v) && v > 0) f *= std::pow(v / k.ref, k.cost_power);
   }
+  // DSMC's steps and EDMD's events per unit time grow with the collision rate; LAMMPS's steps
+  // are set by its contact time (a knob).
+  if (method != cases::Method::lammps) f *= rate_ratio(m, c);
   return m.cost_rate * N * expected_sim_time(c) * f;
 }
 

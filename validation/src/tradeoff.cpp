@@ -20,6 +20,7 @@
 #include "granval/sim/simulator.hpp"
 #include "granval/validation/measurement.hpp"
 #include "granval/validation/parallel.hpp"
+#include "granval/validation/trade_model.hpp"
 #include "granval/version.hpp"
 
 namespace granval::validation {
@@ -105,9 +106,13 @@ double total_error(const TradeStudy& s, Quantity q, const TradePoint& p) {
 }  // namespace
 
 const std::vector<Quantity>& trade_quantities() {
-  static const std::vector<Quantity> q = {Quantity::a,       Quantity::gamma,   Quantity::Phi,
-                                          Quantity::eta,     Quantity::theta_x, Quantity::theta_y,
-                                          Quantity::lambda,  Quantity::phi};
+  // The measured quantities, and the exact balances every walls run is judged on (their noise
+  // and 1/N bias plan the runs of accuracy = "rules"; the release sweeps' sampling is set by
+  // Pyy_uniform's).
+  static const std::vector<Quantity> q = {
+      Quantity::a,      Quantity::gamma, Quantity::Phi,         Quantity::eta,
+      Quantity::theta_x, Quantity::theta_y, Quantity::lambda,  Quantity::phi,
+      Quantity::Pyy_uniform, Quantity::p_uniform};
   return q;
 }
 
@@ -192,6 +197,7 @@ TradeStudy run_tradeoff(const TradeOptions& o) {
   s.case_name = base.name;
   s.method = method_key(o.method);
   s.alpha = base.physics.alpha;
+  s.collision_rate = collision_rate(base);
   s.N_ref = o.N_ref > 0 ? o.N_ref : cases::particles(base, o.method);
   s.seeds = o.seeds;
   for (const std::string& x : o.settings) s.settings_text += (s.settings_text.empty() ? "" : " ") + x;
@@ -228,7 +234,7 @@ TradeStudy run_tradeoff(const TradeOptions& o) {
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < s.points.size(); ++i)
     for (int seed = 1; seed <= o.seeds; ++seed) jobs.push_back({i, seed});
-  std::vector<std::optional<Measured>> measured(jobs.size());
+  std::vector<std::optional<Measurement>> measured(jobs.size());
   std::vector<std::string> errors(jobs.size());
   std::vector<double> cpu(jobs.size(), 0.0), ptime(jobs.size(), 0.0), stime(jobs.size(), 0.0);
   std::mutex io;
@@ -240,11 +246,13 @@ TradeStudy run_tradeoff(const TradeOptions& o) {
       ro.seed = static_cast<std::uint64_t>(jobs[j].seed);
       ro.progress = false;
       const sim::LayerProfiles prof = sim::make_simulator(s.method)->run(c, ro);
-      measured[j] = measure(prof);
+      Measurement m = measure_run(prof);
+      if (!m.measured) throw std::runtime_error(m.measure_error);
       cpu[j] = prof.meta.cost.cpu_s;
       const double N = static_cast<double>(prof.meta.particles);
-      stime[j] = N * measured[j]->sampled_time;
-      ptime[j] = N * (measured[j]->warmup_time + measured[j]->sampled_time);
+      stime[j] = N * m.measured->sampled_time;
+      ptime[j] = N * (m.measured->warmup_time + m.measured->sampled_time);
+      measured[j] = std::move(m);
     } catch (const std::exception& e) {
       errors[j] = e.what();
     }
@@ -279,8 +287,9 @@ TradeStudy run_tradeoff(const TradeOptions& o) {
       bool weighted = true;
       for (std::size_t j = 0; j < jobs.size(); ++j) {
         if (jobs[j].point != i || !measured[j]) continue;
-        const Value v = *field(*measured[j], q);
-        if (!std::isfinite(v.value)) continue;
+        const std::optional<Value> got = value_of(*measured[j], q);
+        if (!got || !std::isfinite(got->value)) continue;
+        const Value v = *got;
         ++n, sv += v.value;
         if (std::isfinite(v.err) && v.err > 0)
           sw += 1 / (v.err * v.err), swv += v.value / (v.err * v.err);
@@ -518,13 +527,15 @@ std::string trade_model_toml(const TradeStudy& s, const std::string& command) {
   std::string o = fmt::format(
       "# Trade model of {} (validation/README.md, \"Trade models\"), written by granval tradeoff.\n"
       "# bias of a quantity = sum over knobs of c * x^power (x = value, or 1/value when\n"
-      "# inverse); noise: sigma = noise / sqrt(N * sampled time); cost = cost_rate * N * time *\n"
-      "# prod (value/ref)^cost_power.\n"
+      "# inverse); noise: sigma = noise / sqrt(N * sampled time * r); cost = cost_rate * N * time *\n"
+      "# prod (value/ref)^cost_power (* r for dsmc and edmd), r = collision rate of the case /\n"
+      "# collision_rate (validation::collision_rate).\n"
       "method = \"{}\"\ncase = \"{}\"\ncommand = \"{}\"\ncommit = \"{}\"\ndate = \"{}\"\n"
       "machine = \"{}\"\nseeds = {}\nN_ref = {}\n"
-      "cost_rate = {:.4g}  # CPU-s per particle per unit time\n",
+      "cost_rate = {:.4g}  # CPU-s per particle per unit time\n"
+      "collision_rate = {:.6g}  # of the case's steady state, sqrt(T-/m)/mean free path\n",
       s.method, s.method, s.case_name, command, git_commit(), date, machine_text(), s.seeds,
-      s.N_ref, s.cost_rate);
+      s.N_ref, s.cost_rate, s.collision_rate);
   for (std::size_t k = 0; k < s.knobs.size(); ++k) {
     const TradeKnob& kn = s.knobs[k];
     o += fmt::format("\n[[knobs]]\nkey = \"{}\"\nx = \"{}\"\ninverse = {}\nref = {:.6g}\n"

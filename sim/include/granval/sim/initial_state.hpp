@@ -22,13 +22,14 @@ class InitialState {
   double draw_y(Rng& rng) const;
   double T(double y) const;  // temperature (T− = 1)
   double u(double y) const;  // mean velocity u_x
+  double n(double y) const;  // density n/n̄ (the gap's mean is 1)
   // "theory: Couette state, a = 0.2407, gamma from grad" or "linear: …" (RunMeta::steady_state).
   const std::string& description() const { return text_; }
 
  private:
   double interp(const std::vector<double>& f, double y) const;
   Geometry g_;
-  std::vector<double> T_, u_, cdf_;  // on kGrid + 1 equally spaced heights across the gap
+  std::vector<double> T_, u_, n_, cdf_;  // on kGrid + 1 equally spaced heights across the gap
   std::string text_;
 };
 

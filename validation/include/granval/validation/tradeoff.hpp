@@ -72,6 +72,7 @@ struct TradeStudy {
   std::map<cases::Quantity, Value> extrapolated;         // all knobs → 0 (N → ∞)
   std::map<cases::Quantity, double> noise;               // s = σ sqrt(N T_sampled), median
   double cost_rate = 0.0;                                // CPU-s per particle per unit time (ref)
+  double collision_rate = 0.0;  // collision_rate() of the case (trade_model.hpp): other cases scale
   std::vector<double> cost_power;                        // cost ∝ value^β per knob
   // The modelled bias of quantity q at point p against the extrapolated value.
   double bias(cases::Quantity q, const TradePoint& p) const;
