@@ -209,7 +209,7 @@ void Harness::execute_one(RunRecord& r) const {
       ro.seed = r.seed;
       ro.progress = o_.progress && o_.jobs == 1;
       if (r.accuracy) {
-        ro.check = needs_check(r.needs, r.accuracy->max_blocks);
+        ro.check = needs_check(r.needs, r.accuracy->max_blocks, true, r.cpu_allowance_s);
         ro.max_blocks = r.accuracy->max_blocks;
       }
       r.profiles = sim::make_simulator(cases::name(r.method))->run(r.c, ro);
@@ -261,19 +261,95 @@ void Harness::estimate(Plan& plan) const {
   }
 }
 
-Schedule schedule(const Plan& plan, int jobs, double budget_s) {
+std::vector<std::vector<std::size_t>> run_order(const Plan& plan) {
+  const auto cost = [&](std::size_t i) {
+    const double e = plan.runs[i].estimate_cpu_s;
+    return std::isfinite(e) ? e : 0.0;
+  };
+  std::vector<std::vector<std::size_t>> tasks;
+  std::vector<std::size_t> lammps;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    (plan.runs[i].method == cases::Method::lammps ? lammps : tasks.emplace_back()).push_back(i);
+  if (!lammps.empty()) tasks.push_back(lammps);
+  const auto total = [&](const std::vector<std::size_t>& t) {
+    double e = 0;
+    for (std::size_t i : t) e += cost(i);
+    return e;
+  };
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [&](const auto& a, const auto& b) { return total(a) > total(b); });
+  return tasks;
+}
+
+namespace {
+
+Schedule schedule_costs(const Plan& plan, const std::vector<double>& cost, int jobs,
+                        double budget_s) {
   Schedule s;
   std::vector<double> free_at(std::max(1, jobs), 0.0);
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    double e = plan.runs[i].estimate_cpu_s;
-    if (!std::isfinite(e)) ++s.unknown, e = 0.0;
+  for (const std::vector<std::size_t>& task : run_order(plan)) {
     auto w = std::min_element(free_at.begin(), free_at.end());
-    *w += e;
-    s.cpu_s += e;
-    if (budget_s > 0 && *w > budget_s) s.over.push_back(i);
+    for (std::size_t i : task) {
+      double e = cost[i];
+      if (!std::isfinite(e)) ++s.unknown, e = 0.0;
+      *w += e;
+      s.cpu_s += e;
+      if (budget_s > 0 && *w > budget_s) s.over.push_back(i);
+    }
   }
+  std::sort(s.over.begin(), s.over.end());
   s.eta_s = *std::max_element(free_at.begin(), free_at.end());
   return s;
+}
+
+// The expected CPU of a run sampled to its least blocks only, from its estimate at the
+// planned blocks (warm-up as expected_sim_time has it).
+double least_cpu(const RunRecord& r) {
+  if (!r.accuracy || !std::isfinite(r.estimate_cpu_s)) return r.estimate_cpu_s;
+  const cases::Sampling& s = r.c.sampling;
+  const double warm = expected_sim_time(r.c) - s.blocks * s.block_time;
+  return r.estimate_cpu_s * (warm + r.accuracy->min_blocks * s.block_time) /
+         (warm + r.accuracy->expected_blocks * s.block_time);
+}
+
+}  // namespace
+
+Schedule schedule(const Plan& plan, int jobs, double budget_s) {
+  std::vector<double> cost;
+  for (const RunRecord& r : plan.runs) cost.push_back(r.estimate_cpu_s);
+  return schedule_costs(plan, cost, jobs, budget_s);
+}
+
+BudgetFit fit_budget(Plan& plan, int jobs, double budget_s) {
+  BudgetFit f;
+  std::vector<double> least, full;
+  for (const RunRecord& r : plan.runs) least.push_back(least_cpu(r)), full.push_back(r.estimate_cpu_s);
+  const auto at = [&](double x) {
+    std::vector<double> c(full.size());
+    for (std::size_t i = 0; i < c.size(); ++i)
+      c[i] = std::isfinite(full[i]) ? least[i] + x * (full[i] - least[i]) : full[i];
+    return c;
+  };
+  if (schedule_costs(plan, full, jobs, budget_s).eta_s <= budget_s) return f;  // fits whole
+  f.least = schedule_costs(plan, least, jobs, budget_s);
+  if (f.least.eta_s > budget_s) {
+    f.fits = false;
+    return f;
+  }
+  double lo = 0, hi = 1;  // the ETA grows with the fraction
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (schedule_costs(plan, at(mid), jobs, budget_s).eta_s <= budget_s ? lo : hi) = mid;
+  }
+  f.fraction = lo;
+  const std::vector<double> c = at(lo);
+  f.fitted = schedule_costs(plan, c, jobs, budget_s);
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    if (plan.runs[i].accuracy && std::isfinite(full[i]) && c[i] < full[i]) {
+      plan.runs[i].cpu_allowance_s = c[i];
+      f.cut.push_back(i);
+    }
+  return f;
 }
 
 void Harness::execute(Plan& plan) const {
@@ -284,7 +360,7 @@ void Harness::execute(Plan& plan) const {
     if (std::isfinite(r.estimate_cpu_s)) left += r.estimate_cpu_s;
   std::mutex io;
   const bool talk = o_.progress && o_.mode != RunMode::reuse_only;
-  parallel_for(runs.size(), o_.jobs, [&](std::size_t i) {
+  const auto run_task = [&](std::size_t i) {
     if (talk) {
       std::lock_guard<std::mutex> l(io);
       std::fprintf(stderr, "[%zu/%zu] %s: start\n", i + 1, runs.size(), runs[i].key().c_str());
@@ -300,6 +376,12 @@ void Harness::execute(Plan& plan) const {
                    left > 0 && done < runs.size()
                        ? fmt::format(", ETA {:.0f} s", left / std::max(1, o_.jobs)).c_str()
                        : "");
+  };
+  // One task per run, the LAMMPS runs one task (LAMMPS runs one at a time in a process: two
+  // workers would wait on each other), the largest estimated first (run_order).
+  const std::vector<std::vector<std::size_t>> tasks = run_order(plan);
+  parallel_for(tasks.size(), o_.jobs, [&](std::size_t t) {
+    for (std::size_t i : tasks[t]) run_task(i);
   });
 }
 

@@ -152,17 +152,25 @@ sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
 }
 
 std::function<sim::RunOptions::SamplingCheck(const sim::LayerProfiles&)> needs_check(
-    std::vector<Need> needs, int max_blocks, bool project) {
+    std::vector<Need> needs, int max_blocks, bool project, double cpu_allowance_s) {
   struct State {
     int next = 0;
     sim::RunOptions::SamplingCheck last;
   };
   auto st = std::make_shared<State>();
-  return [needs = std::move(needs), max_blocks, project, st](const sim::LayerProfiles& p) {
+  return [needs = std::move(needs), max_blocks, project, cpu_allowance_s,
+          st](const sim::LayerProfiles& p) {
     const int b = p.n_blocks;
-    if (b < st->next && b < max_blocks) return st->last;
-    st->last = check_needs(p, needs, project ? max_blocks : 0);
-    st->next = std::max(b + 1, static_cast<int>(std::ceil(1.1 * b)));
+    const bool spent = cpu_allowance_s > 0 && p.meta.cost.cpu_s >= cpu_allowance_s;
+    if (b >= st->next || b >= max_blocks || spent) {
+      st->last = check_needs(p, needs, project ? max_blocks : 0);
+      st->next = std::max(b + 1, static_cast<int>(std::ceil(1.1 * b)));
+    }
+    if (spent && !st->last.enough) {
+      st->last.enough = true;
+      st->last.note = fmt::format("CPU allowance of {:.0f} s (--budget) spent: {}",
+                                  cpu_allowance_s, st->last.note);
+    }
     return st->last;
   };
 }
@@ -244,12 +252,13 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
           std::floor(kMaxSamplingFactor * c.sampling.blocks * static_cast<double>(N0) / p.N),
           1e6)));
   double blocks = p.min_blocks;
+  const double rate = model ? rate_ratio(*model, c) : 1.0;
   for (const Need& n : needs) {
     const TradeModel::Quantity* q =
         model ? model->quantity(cases::name(n.quantity)) : nullptr;
     if (n.kind != Need::Kind::error || !q || !(q->noise > 0)) continue;
     const double sigma = (n.abs + n.rel * std::fabs(q->extrapolated)) / n.n_sigma;
-    const double t = std::pow(q->noise / sigma, 2) / static_cast<double>(p.N);
+    const double t = std::pow(q->noise / sigma, 2) / static_cast<double>(p.N) / rate;
     blocks = std::max(blocks, std::ceil(t / c.sampling.block_time));
   }
   p.expected_blocks = static_cast<int>(std::min<double>(blocks, p.max_blocks));

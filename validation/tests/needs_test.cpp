@@ -146,3 +146,18 @@ TEST(Needs, ANeedBeyondTheCapDoesNotHoldTheRun) {
   auto chk = needs_check(near, 64);
   EXPECT_FALSE(chk(p).enough);
 }
+
+TEST(Needs, ACpuAllowanceEndsSamplingWithTheNeedsUnmet) {
+  // validate --budget (fit_budget): once the run's CPU reaches its allowance, sampling ends,
+  // and the note says the allowance was spent and which needs were not met.
+  sim::LayerProfiles p = make_synthetic(synthetic_example(theory::FlowClass::CTy));
+  p.meta.cost.cpu_s = 10;
+  const std::vector<Need> tight = {{Need::Kind::error, Quantity::theta_x, 2, 1e-9, 0, "tight"}};
+  // (project = false: the need holds the run however far off it is)
+  EXPECT_FALSE(needs_check(tight, 1000000, false, 20)(p).enough);  // 10 s of 20
+  const auto spent = needs_check(tight, 1000000, false, 5)(p);
+  EXPECT_TRUE(spent.enough);
+  EXPECT_EQ(spent.note.rfind("CPU allowance of 5 s (--budget) spent: σ_theta_x ", 0), 0u)
+      << spent.note;
+  EXPECT_FALSE(needs_check(tight, 1000000, false, 0)(p).enough);  // no allowance
+}

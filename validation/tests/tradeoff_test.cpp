@@ -135,13 +135,62 @@ TEST(TradeModel, ScheduleAgainstABudget) {
     r.estimate_cpu_s = e;
     plan.runs.push_back(r);
   }
-  // Two workers: 100 | 100, then 50 on the first (150), 300 on the second (400).
+  // Largest first on two workers: 300 | 100, then 100 and 50 on the second (250).
   const Schedule s = schedule(plan, 2, 200.0);
-  EXPECT_EQ(s.eta_s, 400.0);
+  EXPECT_EQ(s.eta_s, 300.0);
   EXPECT_EQ(s.cpu_s, 550.0);
-  ASSERT_EQ(s.over.size(), 1u);
-  EXPECT_EQ(s.over[0], 3u);
+  EXPECT_EQ(s.over, (std::vector<std::size_t>{2, 3}));
   EXPECT_TRUE(schedule(plan, 2, 0.0).over.empty());  // no budget
+}
+
+TEST(TradeModel, TheLammpsRunsAreOneTask) {
+  // LAMMPS runs one at a time in a process: its runs go in sequence on one worker, so two
+  // workers never wait on each other; tasks by estimated CPU, largest first.
+  Plan plan;
+  const std::pair<cases::Method, double> runs[] = {{cases::Method::dsmc, 100},
+                                                   {cases::Method::lammps, 80},
+                                                   {cases::Method::edmd, 120},
+                                                   {cases::Method::lammps, 70}};
+  for (const auto& [m, e] : runs) {
+    RunRecord r;
+    r.method = m, r.estimate_cpu_s = e;
+    plan.runs.push_back(r);
+  }
+  EXPECT_EQ(run_order(plan), (std::vector<std::vector<std::size_t>>{{1, 3}, {2}, {0}}));
+  EXPECT_EQ(schedule(plan, 2, 0).eta_s, 220.0);  // 80 + 70 | 120 + 100
+}
+
+TEST(TradeModel, ABudgetCutsTheSamplingBeyondTheLeastBlocks) {
+  // Two runs of 1000 CPU-s at 64 planned blocks of 50 after a warm-up of 250: at their least
+  // 16 blocks 1000 × 1050/3450 = 304.3 each. On one worker, a budget of 1000 s keeps the
+  // fraction f of the rest with 2 (304.3 + f 695.7) = 1000: f = 0.2813, allowance 500 each.
+  const auto make_plan = [] {
+    Plan plan;
+    for (int i = 0; i < 2; ++i) {
+      RunRecord r;
+      r.estimate_cpu_s = 1000;
+      r.accuracy = AccuracyPlan{};
+      r.accuracy->min_blocks = 16, r.accuracy->expected_blocks = 64;
+      plan.runs.push_back(r);
+    }
+    return plan;
+  };
+  Plan plan = make_plan();
+  const BudgetFit f = fit_budget(plan, 1, 1000);
+  ASSERT_TRUE(f.fits);
+  EXPECT_NEAR(f.least.eta_s, 2000.0 * 1050 / 3450, 1e-9);
+  EXPECT_NEAR(f.fraction, (1000 - 2000.0 * 1050 / 3450) / (2000 - 2000.0 * 1050 / 3450), 1e-9);
+  EXPECT_LE(f.fitted.eta_s, 1000.0);
+  EXPECT_EQ(f.cut, (std::vector<std::size_t>{0, 1}));
+  for (const RunRecord& r : plan.runs) EXPECT_NEAR(r.cpu_allowance_s, 500.0, 1e-6);
+  Plan small = make_plan();
+  EXPECT_FALSE(fit_budget(small, 1, 500).fits);  // the least blocks take 608.7
+  EXPECT_EQ(small.runs[0].cpu_allowance_s, 0.0);
+  Plan whole = make_plan();
+  const BudgetFit w = fit_budget(whole, 2, 1000);  // 1000 | 1000: fits uncut
+  EXPECT_TRUE(w.fits);
+  EXPECT_EQ(w.fraction, 1.0);
+  EXPECT_TRUE(w.cut.empty());
 }
 
 TEST(TradeModel, ParsesDurations) {

@@ -165,7 +165,8 @@ void add_common(CLI::App* sub, Options& o) {
 }
 
 // The plan before any run: each run's estimated CPU and its source, the ETA on -j jobs; with
-// --budget, the runs (and their rules) that would end after it: status 2 unless --force.
+// --budget, a plan of accuracy = "rules" is fitted to it (gv::fit_budget) when its least blocks
+// fit; else the runs (and their rules) that would end after it: status 2 unless --force.
 int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
   double budget_s = 0;
   if (!o.budget.empty()) {
@@ -206,6 +207,27 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
     std::fprintf(stderr, "  not simulated (no selected rule reads them): %s\n",
                  fmt::format("{}", fmt::join(plan.unread, ", ")).c_str());
   if (sch.over.empty()) return 0;
+  // accuracy = "rules": cut the sampling beyond the least blocks to fit (not with --force).
+  if (!o.force && plan.preset.accuracy_from_rules) {
+    const gv::BudgetFit fit = gv::fit_budget(plan, o.jobs, budget_s);
+    if (fit.fits) {
+      std::fprintf(stderr,
+                   "granval validate: --budget %s: the rules' needs take ETA %.1f min; every run "
+                   "samples its least blocks (ETA %.1f min) and %.0f%% of the rest its needs ask: "
+                   "ETA %.1f min, %.0f CPU-s. %zu runs end sampling at a CPU allowance, needs met "
+                   "or not (report.md, \"Accuracy from the rules\", says which were not):\n",
+                   o.budget.c_str(), sch.eta_s / 60, fit.least.eta_s / 60, 100 * fit.fraction,
+                   fit.fitted.eta_s / 60, fit.fitted.cpu_s, fit.cut.size());
+      for (std::size_t i : fit.cut)
+        if (fit.cut.size() <= 30 || plan.runs[i].method != cases::Method::dsmc)
+          std::fprintf(stderr, "  %-32s %8.0f of %8.0f CPU-s\n", plan.runs[i].key().c_str(),
+                       plan.runs[i].cpu_allowance_s, plan.runs[i].estimate_cpu_s);
+      if (fit.cut.size() > 30) std::fprintf(stderr, "  (and the DSMC runs, each cut alike)\n");
+      return 0;
+    }
+    std::fprintf(stderr, "granval validate: even at their least blocks the runs take ETA %.1f "
+                 "min\n", fit.least.eta_s / 60);
+  }
   std::fprintf(stderr, "granval validate: the plan exceeds --budget %s (ETA %.1f min); %zu runs "
                "would end after it and their rules go unjudged:\n",
                o.budget.c_str(), sch.eta_s / 60, sch.over.size());
@@ -397,8 +419,10 @@ Command add_validate(CLI::App& app) {
   sub->add_flag("--no-report", o->no_report, "write no results.h5 and report.md (ctest)");
   sub->add_option("--budget", o->budget,
                   "wall-clock budget (90s, 20m, 1.5h): estimate every run first; if the plan "
-                  "exceeds it, name the rules that would go unjudged and exit 2");
-  sub->add_flag("--force", o->force, "with --budget: run a plan that exceeds it anyway");
+                  "exceeds it, a preset with accuracy = \"rules\" cuts the sampling beyond its "
+                  "least blocks to fit; otherwise name the rules that would go unjudged and exit 2");
+  sub->add_flag("--force", o->force,
+                "with --budget: run a plan that exceeds it anyway, at the rules' full needs");
   sub->add_flag("--check-power", o->check_power,
                 "exit 1 if a rule cannot fail: its band reaches half the spread of its quantity");
   return {sub, [o]() { return validate(*o); }};

@@ -58,6 +58,9 @@ struct RunRecord {
   // (needs.hpp); the run samples until the needs are met. Absent: the preset's resolution.
   std::vector<Need> needs;
   std::optional<AccuracyPlan> accuracy;
+  // fit_budget: sampling beyond the least blocks ends once the run has spent this much CPU
+  // (0: when its needs are met).
+  double cpu_allowance_s = 0.0;
   std::string key() const { return c.name + "." + std::string(cases::name(method)); }
 };
 
@@ -132,15 +135,34 @@ class Harness {
   HarnessOptions o_;
 };
 
-// A plan against a wall-clock budget: runs assigned in plan order to the first free of `jobs`
-// workers at their estimated CPU (unknown estimates count as 0); `eta_s` the makespan, `over`
-// the runs that would end after budget_s (all of them when budget_s <= 0 is not given).
+// The order execute() runs a plan in: one task per run, except that the LAMMPS runs form one
+// task run in sequence (LAMMPS runs one at a time in a process), tasks by their estimated CPU,
+// largest first (unknown estimates count as 0). Indices into plan.runs.
+std::vector<std::vector<std::size_t>> run_order(const Plan& plan);
+
+// A plan against a wall-clock budget: the tasks of run_order, each to the first free of `jobs`
+// workers at their estimated CPU; `eta_s` the makespan, `over` the runs that would end after
+// budget_s (none when budget_s <= 0).
 struct Schedule {
   double eta_s = 0.0, cpu_s = 0.0;
   int unknown = 0;                // runs without an estimate
   std::vector<std::size_t> over;  // indices into plan.runs
 };
 Schedule schedule(const Plan& plan, int jobs, double budget_s);
+
+// A plan of accuracy = "rules" fitted to a budget (validate --budget): every run samples its
+// least blocks; the sampling beyond them that the needs ask is cut, for every run by the same
+// fraction of its estimated cost, to the largest fraction whose schedule ends within budget_s.
+// The cut runs get that CPU as their allowance (RunRecord::cpu_allowance_s) and end sampling
+// there, needs met or not (the run's stop note says which were not). fits = false when even
+// the least blocks do not fit; fraction = 1 and no cut when the whole plan fits.
+struct BudgetFit {
+  bool fits = true;
+  double fraction = 1.0;
+  Schedule least, fitted;        // at the least blocks; at the fraction
+  std::vector<std::size_t> cut;  // indices into plan.runs
+};
+BudgetFit fit_budget(Plan& plan, int jobs, double budget_s);
 
 // The power of every rule of a report (issue 11, item 7). A rule whose reference depends on
 // the case (grad, ns, baseline, another method; sweep transitions) is vacuous when its band

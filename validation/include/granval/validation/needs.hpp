@@ -57,9 +57,11 @@ sim::RunOptions::SamplingCheck check_needs(const sim::LayerProfiles& so_far,
                                            const std::vector<Need>& needs, int max_blocks = 0);
 // The check runs use (harness, granval run --target): check_needs at block counts growing by
 // 10% or more and at max_blocks (the reduction of B blocks costs O(B²)), the last answer in
-// between; with `project`, needs beyond max_blocks no longer hold the run (check_needs).
+// between; with `project`, needs beyond max_blocks no longer hold the run (check_needs). With a
+// CPU allowance (validate --budget, fit_budget), sampling also ends once the run has spent that
+// much CPU (its meta.cost.cpu_s), needs met or not; the note says so and what was reached.
 std::function<sim::RunOptions::SamplingCheck(const sim::LayerProfiles&)> needs_check(
-    std::vector<Need> needs, int max_blocks, bool project = true);
+    std::vector<Need> needs, int max_blocks, bool project = true, double cpu_allowance_s = 0);
 
 // The accuracy plan of one run of a preset with accuracy = "rules".
 struct AccuracyPlan {
