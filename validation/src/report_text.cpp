@@ -159,14 +159,24 @@ std::string markdown_report(const ValidationReport& r, const std::vector<std::st
   }
   if (std::any_of(r.runs.begin(), r.runs.end(), [](const RunRecord& c) { return c.accuracy; })) {
     o << "\n## Accuracy from the rules\n\nEach run's particle number and sampling, from the "
-         "rules that read it (validation/README.md, \"Accuracy from the rules\"), and why its "
-         "sampling ended.\n\n| case | method | plan | sampling ended |\n|---|---|---|---|\n";
+         "rules that read it (validation/README.md, \"Accuracy from the rules\"), why its "
+         "sampling ended, and its CPU: planned (the estimate before the run, its source) and "
+         "spent.\n\n| case | method | plan | sampling ended | CPU-s planned | CPU-s spent "
+         "|\n|---|---|---|---|---|---|\n";
+    double planned = 0, spent = 0;
     for (const auto& c : r.runs)
       if (c.accuracy) {
         const Measured* m = measured_of(c);
-        o << fmt::format("| {} | {} | {} | {} |\n", c.c.name, cases::name(c.method),
-                         c.accuracy->summary(), m ? m->stop : (c.error.empty() ? "–" : c.error));
+        const double cpu = c.measurement ? c.measurement->cost.cpu_s : NAN;
+        o << fmt::format("| {} | {} | {} | {} | {:.0f} ({}) | {:.0f} |\n", c.c.name,
+                         cases::name(c.method), c.accuracy->summary(),
+                         m ? m->stop : (c.error.empty() ? "–" : c.error), c.estimate_cpu_s,
+                         c.estimate_from, cpu);
+        if (std::isfinite(c.estimate_cpu_s) && std::isfinite(cpu))
+          planned += c.estimate_cpu_s, spent += cpu;
       }
+    o << fmt::format("\nPlanned {:.0f} CPU-s, spent {:.0f} (the runs with both).\n", planned,
+                     spent);
   }
   o << "\n## Transport coefficients (Grad convention)\n\n| case | method | η* | λ* | φ* | θ_x | "
        "θ_y |\n|---|---|---|---|---|---|---|\n";
