@@ -278,7 +278,7 @@ const std::vector<std::string> kPhysicsKeys = {"d",      "alpha", "T_ratio", "dU
                                                "U_mean", "h",     "walls",   "solid_fraction"};
 const std::vector<std::string> kSamplingKeys = {"layers",     "blocks",          "warmup_min",
                                                 "warmup_max", "block_time",      "sample_interval",
-                                                "start",      "max_cpu"};
+                                                "start",      "max_cpu",         "checkpoint_every"};
 const std::vector<std::string> kDsmcKeys = {"N", "cells_per_mfp", "dt_per_tcoll"};
 const std::vector<std::string> kEdmdKeys = {"N", "aspect", "tc_model", "t_c"};
 const std::vector<std::string> kLammpsKeys = {"N", "contact_time", "steps_per_contact"};
@@ -320,6 +320,7 @@ void read_case_body(Reader& r, const toml::table& root, const std::string& p, Ca
     r.read(*t, sub("sampling"), "block_time", s.block_time);
     r.read(*t, sub("sampling"), "sample_interval", s.sample_interval);
     r.read(*t, sub("sampling"), "max_cpu", s.max_cpu);
+    r.read(*t, sub("sampling"), "checkpoint_every", s.checkpoint_every);
     if (r.get(*t, sub("sampling"), "start")) {
       std::string start;
       r.read(*t, sub("sampling"), "start", start);
@@ -432,6 +433,7 @@ void check(const Case& c, const Checker& k) {
               fmt_num(s.warmup_max / kMaxPasses) + " (sampling.warmup_max = " +
               fmt_num(s.warmup_max) + "; at most " + fmt_num(kMaxPasses) + " warm-up passes)");
   range("sampling.max_cpu", s.max_cpu, kMinCpu, kMaxCpu);
+  range("sampling.checkpoint_every", s.checkpoint_every, 0, kMaxCpu);
   if (!(s.sample_interval == 0 || (s.sample_interval >= s.block_time / kMaxSnapshots &&
                                    s.sample_interval <= s.block_time / kTestSubBlocks)))
     k.bad("sampling.sample_interval", fmt_num(s.sample_interval),

@@ -354,6 +354,9 @@ TEST(CaseLimits, MaxCpu) {
   expect_limit("blocks = 16", {"blocks = 16\nmax_cpu = 1", "blocks = 16\nmax_cpu = 1e7"},
                "blocks = 16\nmax_cpu = 0", "sampling.max_cpu = 0, expected 1 <= max_cpu <= 1e+07");
   expect_limit("blocks = 16", {}, "blocks = 16\nmax_cpu = inf", "sampling.max_cpu = inf");
+  expect_limit("blocks = 16", {"blocks = 16\ncheckpoint_every = 0", "blocks = 16\ncheckpoint_every = 300"},
+               "blocks = 16\ncheckpoint_every = -1",
+               "sampling.checkpoint_every = -1, expected 0 <= checkpoint_every <= 1e+07");
 }
 
 TEST(CaseLimits, CellsPerMfp) {

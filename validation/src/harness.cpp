@@ -48,6 +48,12 @@ Models load_models(const std::string& dir) {
 }
 
 // The blocks a run is expected to sample: the preset's, or its accuracy plan's expectation.
+std::string method_list(const std::vector<Method>& v) {
+  std::string s;
+  for (Method m : v) s += (s.empty() ? "" : ",") + std::string(cases::name(m));
+  return s;
+}
+
 int planned_blocks(const RunRecord& r) {
   return r.accuracy ? r.accuracy->expected_blocks : r.c.sampling.blocks;
 }
@@ -130,14 +136,18 @@ Plan Harness::plan() const {
   for (const auto& c0 : to_run) {
     const cases::Case c = cases::apply_preset(c0, preset);
     // With --method: the methods its cross-check rules compare with run too (as peers).
+    const auto chosen_method = [&](Method m) {
+      return o_.methods.empty() ||
+             std::find(o_.methods.begin(), o_.methods.end(), m) != o_.methods.end();
+    };
     std::set<Method> peers;
-    if (o_.method && o_.with_peers)
+    if (!o_.methods.empty() && o_.with_peers)
       for (const auto& r : c.rules)
-        if (const auto ref = cases::as_method(r.reference);
-            ref && std::find(r.methods.begin(), r.methods.end(), *o_.method) != r.methods.end())
-          peers.insert(*ref);
+        if (const auto ref = cases::as_method(r.reference); ref && !chosen_method(*ref))
+          for (Method m : r.methods)
+            if (chosen_method(m)) peers.insert(*ref);
     for (Method m : c.methods) {
-      const bool selected = !o_.method || m == *o_.method;
+      const bool selected = chosen_method(m);
       if (!selected && !peers.count(m)) continue;
       RunRecord r;
       r.c = c;
@@ -173,7 +183,7 @@ Plan Harness::plan() const {
   if (plan.runs.empty())
     throw cases::CaseError("no case selected (preset " + preset.name +
                            (o_.cases_glob.empty() ? "" : ", --cases " + o_.cases_glob) +
-                           (o_.method ? ", --method " + std::string(cases::name(*o_.method)) : "") +
+                           (o_.methods.empty() ? "" : ", --method " + method_list(o_.methods)) +
                            ")");
   return plan;
 }

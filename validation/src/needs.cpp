@@ -199,10 +199,18 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
   };
   const bool signs = std::any_of(needs.begin(), needs.end(),
                                  [](const Need& n) { return n.kind == Need::Kind::sign; });
+  // The needs whose quantity has no 1/N term in the model: their bias at a smaller N is unknown.
+  std::set<std::string> unmodelled;
+  for (const Need& n : needs) {
+    const TradeModel::Quantity* q = model ? model->quantity(cases::name(n.quantity)) : nullptr;
+    if (!q || !q->term(".N")) unmodelled.insert(std::string(cases::name(n.quantity)));
+  }
   if (signs) {
     why = "N kept: sign rules";
   } else if (!model) {
     why = "N kept: no trade model";
+  } else if (!unmodelled.empty()) {
+    why = fmt::format("N kept: no N term in the model for {}", fmt::join(unmodelled, ", "));
   } else {
     for (const double f : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
       const std::int64_t N = std::max<std::int64_t>(n_min, std::llround(N0 * f));
@@ -226,21 +234,11 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
       p.N = N;
       break;
     }
-    // Which needs the model constrains, and which it cannot (no N term for their quantity).
-    std::set<std::string> modelled, unmodelled;
-    for (const Need& n : needs) {
-      const TradeModel::Quantity* q = model->quantity(cases::name(n.quantity));
-      (q && q->term(".N") ? modelled : unmodelled).insert(std::string(cases::name(n.quantity)));
-    }
-    const auto list = [](const std::set<std::string>& v) {
-      return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
-    };
-    if (p.N < N0 && modelled.empty())
-      why = fmt::format("N {} of {}: no N term in the model for {}", p.N, N0, list(unmodelled));
-    else if (p.N < N0)
-      why = fmt::format("N {} of {}: 1/N bias bounds <= {} of the allowance for {}; no N term "
-                        "in the model for {}",
-                        p.N, N0, kBiasFraction, list(modelled), list(unmodelled));
+    std::set<std::string> names;
+    for (const Need& n : needs) names.insert(std::string(cases::name(n.quantity)));
+    if (p.N < N0)
+      why = fmt::format("N {} of {}: 1/N bias bounds <= {} of the allowance for {}", p.N, N0,
+                        kBiasFraction, fmt::join(names, ", "));
     else if (why.empty())
       why = "N kept";
   }

@@ -322,12 +322,16 @@ TEST(Harness, PlanSelectsByGlobWithClassesAndAddsPeers) {
   for (const auto& r : p.runs) keys.insert(r.key());
   EXPECT_EQ(keys, (std::set<std::string>{"system_A.dsmc", "system_E.dsmc", "system_E.edmd"}));
   o.cases_glob = "system_E";
-  o.method = gc::Method::edmd;
+  o.methods = {gc::Method::edmd};
   const gv::Plan q = gv::Harness(o).plan();
   ASSERT_EQ(q.runs.size(), 2u);
   for (const auto& r : q.runs) EXPECT_EQ(r.peer_only, r.method == gc::Method::dsmc) << r.key();
+  o.methods = {gc::Method::dsmc, gc::Method::edmd};  // --method dsmc,edmd: both selected
+  const gv::Plan both = gv::Harness(o).plan();
+  ASSERT_EQ(both.runs.size(), 2u);
+  for (const auto& r : both.runs) EXPECT_FALSE(r.peer_only) << r.key();
   o.cases_glob = "system_Q";
-  o.method.reset();
+  o.methods.clear();
   EXPECT_THROW(gv::Harness(o).plan(), gc::CaseError);
 }
 

@@ -32,7 +32,7 @@ struct RunArgs {
   std::vector<std::string> settings;  // --set table.key=value
   std::optional<std::int64_t> N;
   double max_cpu = 0;
-  double checkpoint_every = 0;  // wall seconds between checkpoints (0: every block boundary)
+  double checkpoint_every = -1;  // wall seconds between checkpoints (-1: the case's)
   int max_blocks = 1024;
   bool json = false, resume = false, quiet = false;
 };
@@ -113,7 +113,7 @@ int run_case(const RunArgs& a) {
           fmt::format("granval run: --max-blocks = {}, expected >= sampling.blocks = {}",
                       a.max_blocks, c.sampling.blocks));
   }
-  if (!(a.checkpoint_every >= 0) || !std::isfinite(a.checkpoint_every))
+  if (a.checkpoint_every != -1 && (!(a.checkpoint_every >= 0) || !std::isfinite(a.checkpoint_every)))
     throw UsageError(fmt::format("granval run: --checkpoint-every = {}, expected >= 0 seconds",
                                  a.checkpoint_every));
   if (!(a.max_cpu >= 0) || !std::isfinite(a.max_cpu))
@@ -122,7 +122,8 @@ int run_case(const RunArgs& a) {
   opt.seed = seed;
   opt.N = a.N;
   opt.checkpoint_path = a.checkpoint;
-  opt.checkpoint_every_s = a.checkpoint_every;
+  opt.checkpoint_every_s =
+      a.checkpoint_every >= 0 ? a.checkpoint_every : c.sampling.checkpoint_every;
   opt.resume = a.resume;
   opt.progress = !a.quiet;
   opt.max_cpu_s = a.max_cpu;
@@ -185,8 +186,8 @@ Command add_run(CLI::App& app) {
   sub->add_flag("--resume", args->resume, "continue from --checkpoint if it exists");
   sub->add_option("--checkpoint-every", args->checkpoint_every,
                   "with --checkpoint: at most one checkpoint per this many wall seconds (0: at "
-                  "every block boundary; always one at the end)")
-      ->capture_default_str();
+                  "every block boundary; always one at the end); default: the case's "
+                  "sampling.checkpoint_every (0 unless set)");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->add_option("--target", args->target,
                   "sample until these standard errors are reached: gamma=5e-4[,eta=0.005,…] "

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -74,11 +75,14 @@ gv::HarnessOptions harness_options(const Options& o, const std::string& out) {
   h.library = find_library(o.library);
   h.preset = o.preset;
   h.cases_glob = o.cases_glob;
-  if (!o.method.empty()) {
-    h.method = cases::method_from_name(o.method);
-    if (!h.method)
-      throw UsageError("--method " + o.method + ": unknown, expected one of: " +
+  std::stringstream list(o.method);
+  for (std::string name; std::getline(list, name, ',');) {
+    const auto m = cases::method_from_name(name);
+    if (!m)
+      throw UsageError("--method " + o.method + ": unknown method '" + name +
+                       "', expected a comma-separated list of: " +
                        fmt::format("{}", fmt::join(cases::method_names(), ", ")));
+    h.methods.push_back(*m);
   }
   h.runs_dir = o.runs.empty() ? (fs::path(out) / "runs").string() : o.runs;
   h.baselines_dir = o.baselines.empty()
@@ -154,7 +158,8 @@ void add_common(CLI::App* sub, Options& o) {
   sub->add_option("--cases", o.cases_glob,
                   "glob on case and sweep names, fnmatch(3): *, ?, [AE] (replaces the preset's "
                   "selection)");
-  sub->add_option("--method", o.method, "run only this method (dsmc, edmd, lammps)");
+  sub->add_option("--method", o.method,
+                  "run only these methods, comma-separated (dsmc, edmd, lammps)");
   sub->add_option("-j", o.jobs, "cases run in parallel")->check(CLI::Range(1, 64));
   sub->add_option("--library", o.library, "case library directory (default: cases/ found upward)");
   sub->add_option("--baselines", o.baselines,

@@ -41,6 +41,9 @@ struct Sampling {
   // the days an unbounded case would take. Reached while sampling, the run ends with the blocks
   // it has; before, it stops with a message naming the budget.
   double max_cpu = 14400.0;
+  // Wall seconds between checkpoints of `granval run --checkpoint` (0: at every block boundary;
+  // always one at the end); `--checkpoint-every` replaces it.
+  double checkpoint_every = 0.0;
   // The gas a walls case starts from: the Couette–Fourier state of theory::couette_state
   // (SPEC §5 profiles with Grad's γ; a warm start) or uniform density with T and u_x linear
   // between the walls. Without walls the start is uniform either way.

@@ -27,8 +27,8 @@ struct HarnessOptions {
   std::string library;  // the case library (cases/)
   std::string preset = "default";
   std::string cases_glob;               // "" = the preset's selection (fnmatch glob)
-  std::optional<cases::Method> method;  // only this method …
-  bool with_peers = true;               // … and the runs its cross-check rules compare with
+  std::vector<cases::Method> methods;  // only these methods (empty: all) …
+  bool with_peers = true;              // … and the runs their cross-check rules compare with
   std::string runs_dir;                 // where runs are stored: <case>.<method>.h5, .measured.json
   std::string baselines_dir;            // validation/baselines
   RunMode mode = RunMode::simulate;

@@ -79,8 +79,9 @@ struct AccuracyPlan {
 // N: the smallest of the preset's N × {1/100, 1/50, 1/20, 1/10, 1/5, 1/2, 1}, not below n_min
 // and accepted by the case's limits, whose model bias (|c| + err)/N is at most kBiasFraction·τ
 // for every error need (τ at the model's extrapolated value); the preset's N with a sign need
-// (a 1/N bias must be small beside |x|, unknown before the run) or without a model. A need
-// whose quantity has no N term in the model does not constrain N. Each sign need records the
+// (a 1/N bias must be small beside |x|, unknown before the run), without a model, or with a
+// need whose quantity has no N term in the model (its bias at a smaller N is unknown: e.g.
+// haff_zeta, T_uniform, fitted by no study). Each sign need records the
 // bias bound at the chosen N. `c` is the case at the preset's resolution; the result's blocks:
 // `c`'s blocks at least, at most kMaxSamplingFactor × its particle-time.
 AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vector<Need>& needs,
