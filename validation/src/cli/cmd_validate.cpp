@@ -223,11 +223,10 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
                    "or not (report.md, \"Accuracy from the rules\", says which were not):\n",
                    o.budget.c_str(), sch.eta_s / 60, fit.least.eta_s / 60, 100 * fit.fraction,
                    fit.fitted.eta_s / 60, fit.fitted.cpu_s, fit.cut.size());
-      for (std::size_t i : fit.cut)
-        if (fit.cut.size() <= 30 || plan.runs[i].method != cases::Method::dsmc)
+      if (fit.cut.size() <= 30)
+        for (std::size_t i : fit.cut)
           std::fprintf(stderr, "  %-32s %8.0f of %8.0f CPU-s\n", plan.runs[i].key().c_str(),
                        plan.runs[i].cpu_allowance_s, plan.runs[i].estimate_cpu_s);
-      if (fit.cut.size() > 30) std::fprintf(stderr, "  (and the DSMC runs, each cut alike)\n");
       return 0;
     }
     std::fprintf(stderr, "granval validate: even at their least blocks the runs take ETA %.1f "
