@@ -47,13 +47,14 @@ Models load_models(const std::string& dir) {
   return m;
 }
 
-// The blocks a run is expected to sample: the preset's, or its accuracy plan's expectation.
+// "dsmc,edmd" (the --method of an error message).
 std::string method_list(const std::vector<Method>& v) {
   std::string s;
   for (Method m : v) s += (s.empty() ? "" : ",") + std::string(cases::name(m));
   return s;
 }
 
+// The blocks a run is expected to sample: the preset's, or its accuracy plan's expectation.
 int planned_blocks(const RunRecord& r) {
   return r.accuracy ? r.accuracy->expected_blocks : r.c.sampling.blocks;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 
@@ -200,4 +201,23 @@ TEST(TradeModel, ParsesDurations) {
   EXPECT_EQ(parse_duration("1.5h"), 5400.0);
   for (const char* bad : {"", "m", "-5m", "10d", "nan", "0"})
     EXPECT_THROW(parse_duration(bad), std::invalid_argument) << bad;
+}
+
+TEST(TradeModel, CollisionRateOfAUniformGasAndOfTheWalls) {
+  // Without walls the gas is uniform at T = 1, n = n̄: ν = c̄ = sqrt(8/π) per λ̄ (d = 3),
+  // sqrt(π/2) (d = 2).
+  cases::Case c =
+      cases::load_case(std::string(GRANVAL_SOURCE_DIR) + "/cases/homogeneous_cooling.toml");
+  EXPECT_NEAR(collision_rate(c), std::sqrt(8.0 / std::numbers::pi), 1e-9);
+  c.physics.d = 2;
+  EXPECT_NEAR(collision_rate(c), std::sqrt(std::numbers::pi / 2.0), 1e-9);
+  // Between walls the densest, coldest gas sets it: above the uniform value (n/n̄ > 1 at the
+  // cold wall), and a model of the same case scales nothing.
+  const cases::Case a = cases::load_case(std::string(GRANVAL_SOURCE_DIR) + "/cases/system_A.toml");
+  TradeModel m;
+  m.collision_rate = collision_rate(a);
+  EXPECT_GT(m.collision_rate, std::sqrt(8.0 / std::numbers::pi));
+  EXPECT_DOUBLE_EQ(rate_ratio(m, a), 1.0);
+  m.collision_rate = 0;  // an older model without the field: no scaling
+  EXPECT_EQ(rate_ratio(m, a), 1.0);
 }
