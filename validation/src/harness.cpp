@@ -254,8 +254,18 @@ void Harness::estimate(Plan& plan) const {
         const double pt = static_cast<double>(m.cost.particles) *
                           (m.measured ? m.measured->warmup_time + m.measured->sampled_time : 0.0);
         if (m.cost.cpu_s > 0 && pt > 0) {
-          const double T = m.measured->warmup_time + planned_blocks(r) * r.c.sampling.block_time;
-          r.estimate_cpu_s = m.cost.cpu_s / pt * static_cast<double>(cases::particles(r.c, r.method)) * T;
+          const double N = static_cast<double>(cases::particles(r.c, r.method));
+          const double bt = r.c.sampling.block_time;
+          if (r.accuracy && m.measured->sampled_time > 0) {
+            // Its needs took this particle-time last time (σ² ∝ 1/(N t)): the blocks they take
+            // at this run's N, within the plan's range.
+            const double t = static_cast<double>(m.cost.particles) * m.measured->sampled_time / N;
+            r.accuracy->expected_blocks = static_cast<int>(
+                std::clamp(std::ceil(t / bt - 1e-9), double(r.accuracy->min_blocks),
+                           double(r.accuracy->max_blocks)));
+          }
+          const double T = m.measured->warmup_time + planned_blocks(r) * bt;
+          r.estimate_cpu_s = m.cost.cpu_s / pt * N * T;
           r.estimate_from = "previous run";
           continue;
         }

@@ -335,6 +335,51 @@ TEST(Harness, PlanSelectsByGlobWithClassesAndAddsPeers) {
   EXPECT_THROW(gv::Harness(o).plan(), gc::CaseError);
 }
 
+TEST(Harness, APreviousRunPlansTheCostAndTheSamplingItsNeedsTook) {
+  // With accuracy = "rules", a stored previous run (not reused) sets the estimate: its CPU per
+  // particle-time, and the particle-time its needs took, at this run's N, within the plan's
+  // block range. Previous: N = 1000, 100 time units of warm-up, 4000 of sampling, 10 CPU-s;
+  // now N = 10⁴ (no model: N kept), blocks of 50: 1000 × 4000 / 10⁴ / 50 = 8 blocks (4 … 16).
+  const fs::path root = fs::path(testing::TempDir()) / "harness_previous";
+  fs::remove_all(root);
+  fs::create_directories(root / "cases");
+  fs::create_directories(root / "runs");
+  std::ofstream(root / "cases" / "presets.toml")
+      << "[r]\ncases = [\"*\"]\naccuracy = \"rules\"\nblocks = 4\n";
+  std::ofstream(root / "cases" / "flat.toml")
+      << "methods = [\"dsmc\"]\n[physics]\nalpha = 1.0\nT_ratio = 1.0\n[dsmc]\nN = 10000\n"
+         "[[rules]]\nquantity = \"p_uniform\"\nreference = \"exact\"\nn_sigma = 4\n"
+         "tol_abs = 0.001\nsource = \"test\"\n";
+  gv::HarnessOptions o;
+  o.library = (root / "cases").string();
+  o.preset = "r";
+  o.runs_dir = (root / "runs").string();
+  o.baselines_dir = (root / "bl").string();
+  o.trade_models_dir = (root / "no_models").string();
+  o.progress = false;
+  const gv::Harness h(o);
+  gv::Plan plan = h.plan();
+  ASSERT_EQ(plan.runs.size(), 1u);
+  ASSERT_TRUE(plan.runs[0].accuracy);
+  gv::Measurement m;
+  m.case_name = "flat", m.method = "dsmc";
+  m.cost.particles = 1000, m.cost.cpu_s = 10;
+  m.measured.emplace();
+  m.measured->warmup_time = 100, m.measured->sampled_time = 4000;
+  gv::write_measurement(h.stored_measurement(plan.runs[0]), m);
+  std::ofstream(h.stored_profiles(plan.runs[0])) << "";  // present (not read by the estimate)
+  h.estimate(plan);
+  const gv::RunRecord& r = plan.runs[0];
+  EXPECT_EQ(r.estimate_from, "previous run");
+  const double N = static_cast<double>(r.c.dsmc.N), bt = r.c.sampling.block_time;
+  EXPECT_EQ(N, 10000.0);
+  EXPECT_EQ(bt, 50.0);
+  EXPECT_EQ(r.accuracy->min_blocks, 4);
+  EXPECT_EQ(r.accuracy->max_blocks, 16);
+  EXPECT_EQ(r.accuracy->expected_blocks, 8);
+  EXPECT_NEAR(r.estimate_cpu_s, 10.0 / (1000.0 * 4100) * N * (100 + 8 * bt), 1e-9);
+}
+
 TEST(Harness, EachRunIsMeasuredOnceAndReused) {
   // A stored run (profiles) is measured once; the measurement is stored beside it and the next
   // judging reads it without re-reducing (the stored JSON is what is judged).

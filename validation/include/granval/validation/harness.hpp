@@ -117,8 +117,10 @@ class Harness {
   // case files or an empty selection.
   Plan plan() const;
   // The expected CPU of every run before it starts: 0 for one that will be reused; its stored
-  // previous run's CPU per particle and unit time × N × (its warm-up + the planned sampling);
-  // else the method's trade model (trade_model.hpp); else NaN.
+  // previous run's CPU per particle and unit time × N × (its warm-up + the planned sampling),
+  // where with accuracy = "rules" the planned sampling is the particle-time the previous run's
+  // needs took (its expected_blocks is set to it, within the plan's range); else the method's
+  // trade model (trade_model.hpp); else NaN.
   void estimate(Plan& plan) const;
   // Simulate (or reuse) and measure every run of the plan, `jobs` at a time; a failure is
   // recorded in its run, never thrown. Progress lines carry an ETA from the estimates.
