@@ -22,6 +22,10 @@ double sigma_for_solid_fraction(int d, double phi) {
   throw std::invalid_argument("d must be 2 or 3");
 }
 
+double mean_speed(int d, double T) {
+  return d == 3 ? std::sqrt(8.0 * T / std::numbers::pi) : std::sqrt(std::numbers::pi * T / 2.0);
+}
+
 double lammps_contact_time(const cases::Case& c) {
   if (c.lammps.contact_time > 0.0) return c.lammps.contact_time;
   const Geometry g = make_geometry(c.physics, 1.0);

@@ -321,9 +321,7 @@ class Engine final : public RunMethod {
                                 (d_ * cnt[k]));
       const double n = std::max(cnt[k], 1.0) / (A_ * width_[k]);
       const double lambda = g_.n_mean / n;
-      const double cbar =
-          d_ == 3 ? std::sqrt(8.0 * T / std::numbers::pi) : std::sqrt(std::numbers::pi * T / 2.0);
-      nu_max = std::max(nu_max, cbar / lambda);
+      nu_max = std::max(nu_max, mean_speed(d_, T) / lambda);
       gmax_[k] = 4.0 * std::sqrt(2.0 * T);  // ratchets up when exceeded (Bird)
     }
     dt_max_ = c_.dsmc.dt_per_tcoll / nu_max;

@@ -368,6 +368,7 @@ class Method final : public RunMethod {
 class LammpsSimulator final : public Simulator {
  public:
   std::string_view name() const override { return "lammps"; }
+  bool one_run_at_a_time() const override { return true; }
   LayerProfiles run(const cases::Case& c, const RunOptions& opt) override {
     const cases::Case k = with_particles(c, opt, &cases::Case::lammps);
     // One LAMMPS run at a time in a process: lammps_open_no_mpi initialises MPI on first use

@@ -287,11 +287,25 @@ std::vector<std::vector<std::size_t>> run_order(const Plan& plan) {
     const double e = plan.runs[i].estimate_cpu_s;
     return std::isfinite(e) ? e : 0.0;
   };
+  // A method whose simulator runs one run at a time per process gets one task for all its runs.
+  const auto serial = [](Method m) {
+    try {
+      return sim::make_simulator(cases::name(m))->one_run_at_a_time();
+    } catch (const std::invalid_argument&) {
+      return false;  // not built: its runs fail at once
+    }
+  };
   std::vector<std::vector<std::size_t>> tasks;
-  std::vector<std::size_t> lammps;
-  for (std::size_t i = 0; i < plan.runs.size(); ++i)
-    (plan.runs[i].method == cases::Method::lammps ? lammps : tasks.emplace_back()).push_back(i);
-  if (!lammps.empty()) tasks.push_back(lammps);
+  std::map<Method, std::size_t> chain;  // method → its task
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const Method m = plan.runs[i].method;
+    if (!serial(m)) {
+      tasks.push_back({i});
+    } else {
+      if (!chain.count(m)) chain[m] = tasks.size(), tasks.emplace_back();
+      tasks[chain[m]].push_back(i);
+    }
+  }
   const auto total = [&](const std::vector<std::size_t>& t) {
     double e = 0;
     for (std::size_t i : t) e += cost(i);
@@ -398,8 +412,8 @@ void Harness::execute(Plan& plan) const {
                        ? fmt::format(", ETA {:.0f} s", left / std::max(1, o_.jobs)).c_str()
                        : "");
   };
-  // One task per run, the LAMMPS runs one task (LAMMPS runs one at a time in a process: two
-  // workers would wait on each other), the largest estimated first (run_order).
+  // One task per run, except the runs of a one-at-a-time method (LAMMPS: two workers would wait
+  // on each other), the largest estimated first (run_order).
   const std::vector<std::vector<std::size_t>> tasks = run_order(plan);
   parallel_for(tasks.size(), o_.jobs, [&](std::size_t t) {
     for (std::size_t i : tasks[t]) run_task(i);

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
-#include <numbers>
 #include <toml++/toml.h>
 
 #include "granval/sim/geometry.hpp"
@@ -113,12 +112,10 @@ double collision_rate(const cases::Case& c) {
   // The steady state as the theory start has it (whatever the case's own start), on a grid.
   const sim::Geometry g = sim::make_geometry(c.physics, 1.0);
   const sim::InitialState st(g, cases::Sampling::Start::theory);
-  const double cbar = c.physics.d == 3 ? std::sqrt(8.0 / std::numbers::pi)
-                                       : std::sqrt(std::numbers::pi / 2.0);
   double nu = 0;
   for (int i = 0; i <= 256; ++i) {
     const double y = g.y_lo + g.h * i / 256.0;
-    nu = std::max(nu, cbar * std::sqrt(st.T(y)) * st.n(y));
+    nu = std::max(nu, sim::mean_speed(c.physics.d, st.T(y)) * st.n(y));
   }
   return nu;
 }

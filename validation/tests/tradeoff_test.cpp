@@ -4,12 +4,14 @@
 // against a budget, the cost estimate and the duration parser.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "granval/cases/load.hpp"
+#include "granval/sim/simulator.hpp"
 #include "granval/validation/harness.hpp"
 #include "granval/validation/trade_model.hpp"
 #include "granval/validation/tradeoff.hpp"
@@ -147,6 +149,9 @@ TEST(TradeModel, ScheduleAgainstABudget) {
 TEST(TradeModel, TheLammpsRunsAreOneTask) {
   // LAMMPS runs one at a time in a process: its runs go in sequence on one worker, so two
   // workers never wait on each other; tasks by estimated CPU, largest first.
+  const auto built = sim::simulator_names();
+  if (std::find(built.begin(), built.end(), "lammps") == built.end())
+    GTEST_SKIP() << "LAMMPS not built";
   Plan plan;
   const std::pair<cases::Method, double> runs[] = {{cases::Method::dsmc, 100},
                                                    {cases::Method::lammps, 80},

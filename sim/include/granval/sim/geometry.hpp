@@ -28,6 +28,9 @@ double n_sigma_for_unit_mfp(int d);
 // Diameter (in λ̄) of particles at solid fraction phi when λ̄ = 1: σ = 6√2 φ (d = 3),
 // σ = 8√2 φ / π (d = 2).
 double sigma_for_solid_fraction(int d, double phi);
+// Mean speed c̄ of a Maxwellian at temperature T (m = 1): sqrt(8T/π) (d = 3), sqrt(πT/2) (d = 2).
+// The mean collision rate of a dilute gas is c̄/λ.
+double mean_speed(int d, double T);
 // The contact time LAMMPS runs case c with: lammps.contact_time, or when that is 0 the default
 // 0.02 σ sqrt(m/T_max) (σ from the solid fraction, T_max the hotter wall). Measured soft-sphere
 // error (sim/lammps/README.md): the cooling rate of a homogeneous gas falls short of its t_c → 0

@@ -52,6 +52,9 @@ class Simulator {
   virtual ~Simulator() = default;
   virtual std::string_view name() const = 0;
   virtual LayerProfiles run(const cases::Case& c, const RunOptions& opt) = 0;
+  // True when a process can run only one of this method's runs at a time (LAMMPS): run() then
+  // waits for the other, so callers that run several (the harness) put them in sequence.
+  virtual bool one_run_at_a_time() const { return false; }
 };
 
 // Throws std::invalid_argument naming the valid methods if `name` is unknown.

@@ -137,9 +137,10 @@ class Harness {
   HarnessOptions o_;
 };
 
-// The order execute() runs a plan in: one task per run, except that the LAMMPS runs form one
-// task run in sequence (LAMMPS runs one at a time in a process), tasks by their estimated CPU,
-// largest first (unknown estimates count as 0). Indices into plan.runs.
+// The order execute() runs a plan in: one task per run, except that the runs of a method whose
+// simulator runs one at a time in a process (sim::Simulator::one_run_at_a_time: LAMMPS) form one
+// task, in sequence; tasks by their estimated CPU, largest first (unknown estimates count as 0).
+// Indices into plan.runs.
 std::vector<std::vector<std::size_t>> run_order(const Plan& plan);
 
 // A plan against a wall-clock budget: the tasks of run_order, each to the first free of `jobs`
