@@ -359,10 +359,11 @@ BudgetFit fit_budget(Plan& plan, int jobs, double budget_s) {
   BudgetFit f;
   std::vector<double> least, full;
   for (const RunRecord& r : plan.runs) least.push_back(least_cpu(r)), full.push_back(r.estimate_cpu_s);
-  const auto at = [&](double x) {
+  // Every run keeps at most `cap` CPU-s of the sampling beyond its least blocks.
+  const auto at = [&](double cap) {
     std::vector<double> c(full.size());
     for (std::size_t i = 0; i < c.size(); ++i)
-      c[i] = std::isfinite(full[i]) ? least[i] + x * (full[i] - least[i]) : full[i];
+      c[i] = std::isfinite(full[i]) ? least[i] + std::min(cap, full[i] - least[i]) : full[i];
     return c;
   };
   if (schedule_costs(plan, full, jobs, budget_s).eta_s <= budget_s) return f;  // fits whole
@@ -371,12 +372,14 @@ BudgetFit fit_budget(Plan& plan, int jobs, double budget_s) {
     f.fits = false;
     return f;
   }
-  double lo = 0, hi = 1;  // the ETA grows with the fraction
-  for (int it = 0; it < 40; ++it) {
+  double lo = 0, hi = 0;  // the ETA grows with the cap; at the largest extra nothing is cut
+  for (std::size_t i = 0; i < full.size(); ++i)
+    if (std::isfinite(full[i])) hi = std::max(hi, full[i] - least[i]);
+  for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
     (schedule_costs(plan, at(mid), jobs, budget_s).eta_s <= budget_s ? lo : hi) = mid;
   }
-  f.fraction = lo;
+  f.cap_s = lo;
   const std::vector<double> c = at(lo);
   f.fitted = schedule_costs(plan, c, jobs, budget_s);
   for (std::size_t i = 0; i < plan.runs.size(); ++i)

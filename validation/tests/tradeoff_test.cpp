@@ -167,35 +167,45 @@ TEST(TradeModel, TheLammpsRunsAreOneTask) {
 }
 
 TEST(TradeModel, ABudgetCutsTheSamplingBeyondTheLeastBlocks) {
-  // Two runs of 1000 CPU-s at 64 planned blocks of 50 after a warm-up of 250: at their least
-  // 16 blocks 1000 × 1050/3450 = 304.3 each. On one worker, a budget of 1000 s keeps the
-  // fraction f of the rest with 2 (304.3 + f 695.7) = 1000: f = 0.2813, allowance 500 each.
-  const auto make_plan = [] {
+  // Runs of 1000 CPU-s at 64 planned blocks of 50 after a warm-up of 250: at their least 16
+  // blocks 1000 × 1050/3450 = 304.3 each, so 695.7 beyond them. On one worker, a budget of
+  // 1000 s keeps the same cap x of that for both: 2 (304.3 + x) = 1000, x = 195.7, allowance 500.
+  const auto make_plan = [](std::vector<double> costs) {
     Plan plan;
-    for (int i = 0; i < 2; ++i) {
+    for (const double e : costs) {
       RunRecord r;
-      r.estimate_cpu_s = 1000;
+      r.estimate_cpu_s = e;
       r.accuracy = AccuracyPlan{};
       r.accuracy->min_blocks = 16, r.accuracy->expected_blocks = 64;
       plan.runs.push_back(r);
     }
     return plan;
   };
-  Plan plan = make_plan();
+  const double least = 1050.0 / 3450;  // of a run's estimate
+  Plan plan = make_plan({1000, 1000});
   const BudgetFit f = fit_budget(plan, 1, 1000);
   ASSERT_TRUE(f.fits);
-  EXPECT_NEAR(f.least.eta_s, 2000.0 * 1050 / 3450, 1e-9);
-  EXPECT_NEAR(f.fraction, (1000 - 2000.0 * 1050 / 3450) / (2000 - 2000.0 * 1050 / 3450), 1e-9);
+  EXPECT_NEAR(f.least.eta_s, 2000.0 * least, 1e-9);
+  EXPECT_NEAR(f.cap_s, 500 - 1000 * least, 1e-6);
   EXPECT_LE(f.fitted.eta_s, 1000.0);
   EXPECT_EQ(f.cut, (std::vector<std::size_t>{0, 1}));
   for (const RunRecord& r : plan.runs) EXPECT_NEAR(r.cpu_allowance_s, 500.0, 1e-6);
-  Plan small = make_plan();
+  // A cheap run beside an expensive one keeps all its needs; the expensive one is cut. One
+  // worker, 1000 s: 100 + 304.3 + x = 1000 → x = 595.7, under the 695.7 the big run asks.
+  Plan mixed = make_plan({100, 1000});
+  const BudgetFit m = fit_budget(mixed, 1, 1000);
+  ASSERT_TRUE(m.fits);
+  EXPECT_NEAR(m.cap_s, 900 - 1000 * least, 1e-6);
+  EXPECT_EQ(m.cut, (std::vector<std::size_t>{1}));
+  EXPECT_EQ(mixed.runs[0].cpu_allowance_s, 0.0);
+  EXPECT_NEAR(mixed.runs[1].cpu_allowance_s, 900.0, 1e-6);
+  Plan small = make_plan({1000, 1000});
   EXPECT_FALSE(fit_budget(small, 1, 500).fits);  // the least blocks take 608.7
   EXPECT_EQ(small.runs[0].cpu_allowance_s, 0.0);
-  Plan whole = make_plan();
+  Plan whole = make_plan({1000, 1000});
   const BudgetFit w = fit_budget(whole, 2, 1000);  // 1000 | 1000: fits uncut
   EXPECT_TRUE(w.fits);
-  EXPECT_EQ(w.fraction, 1.0);
+  EXPECT_TRUE(std::isinf(w.cap_s));
   EXPECT_TRUE(w.cut.empty());
 }
 

@@ -218,10 +218,11 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
     if (fit.fits) {
       std::fprintf(stderr,
                    "granval validate: --budget %s: the rules' needs take ETA %.1f min; every run "
-                   "samples its least blocks (ETA %.1f min) and %.0f%% of the rest its needs ask: "
-                   "ETA %.1f min, %.0f CPU-s. %zu runs end sampling at a CPU allowance, needs met "
-                   "or not (report.md, \"Accuracy from the rules\", says which were not):\n",
-                   o.budget.c_str(), sch.eta_s / 60, fit.least.eta_s / 60, 100 * fit.fraction,
+                   "samples its least blocks (ETA %.1f min) and, of the rest its needs ask, at most "
+                   "%.0f CPU-s: ETA %.1f min, %.0f CPU-s. %zu runs end sampling at a CPU "
+                   "allowance, needs met or not (report.md, \"Accuracy from the rules\", says "
+                   "which were not):\n",
+                   o.budget.c_str(), sch.eta_s / 60, fit.least.eta_s / 60, fit.cap_s,
                    fit.fitted.eta_s / 60, fit.fitted.cpu_s, fit.cut.size());
       if (fit.cut.size() <= 30)
         for (std::size_t i : fit.cut)

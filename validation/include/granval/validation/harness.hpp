@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -154,15 +155,16 @@ struct Schedule {
 Schedule schedule(const Plan& plan, int jobs, double budget_s);
 
 // A plan of accuracy = "rules" fitted to a budget (validate --budget): every run samples its
-// least blocks; the sampling beyond them that the needs ask is cut, for every run by the same
-// fraction of its estimated cost, to the largest fraction whose schedule ends within budget_s.
-// The cut runs get that CPU as their allowance (RunRecord::cpu_allowance_s) and end sampling
-// there, needs met or not (the run's stop note says which were not). fits = false when even
-// the least blocks do not fit; fraction = 1 and no cut when the whole plan fits.
+// least blocks; of the sampling beyond them that its needs ask, every run keeps at most the
+// same CPU (cap_s), the largest cap whose schedule ends within budget_s: the runs that ask
+// less keep all of it, the most expensive are cut first. The cut runs get their least CPU +
+// cap_s as their allowance (RunRecord::cpu_allowance_s) and end sampling there, needs met or
+// not (the run's stop note says which were not). fits = false when even the least blocks do
+// not fit; cap_s = infinity and no cut when the whole plan fits.
 struct BudgetFit {
   bool fits = true;
-  double fraction = 1.0;
-  Schedule least, fitted;        // at the least blocks; at the fraction
+  double cap_s = std::numeric_limits<double>::infinity();
+  Schedule least, fitted;        // at the least blocks; at the cap
   std::vector<std::size_t> cut;  // indices into plan.runs
 };
 BudgetFit fit_budget(Plan& plan, int jobs, double budget_s);
