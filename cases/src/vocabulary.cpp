@@ -99,6 +99,15 @@ constexpr std::array<Row, kQuantityCount> kRows{{
     {Q::Phi_transition,
      {"Phi_transition", S::sweep, bit(R::grad), 0, 0, "",
       "a where Φ changes sign along a series, against Grad's a_LTy(δT*) (SPEC §4)"}},
+    {Q::gamma_crossing_dU,
+     {"gamma_crossing_dU", S::sweep, bit(R::expected) | bit(R::nominal), 0, 0, "",
+      "ΔU = (U+ − U−)/sqrt(2T−/m) where γ changes sign along a series (linear between the "
+      "neighbours in ΔU), against the seed's bracket (expected: the ΔU of the nearest members "
+      "whose seed classes have γ < 0 and γ > 0) or its nominal LTu member (nominal)"}},
+    {Q::Phi_crossing_dU,
+     {"Phi_crossing_dU", S::sweep, bit(R::expected) | bit(R::nominal), 0, 0, "",
+      "ΔU where Φ changes sign along a series, against the seed's bracket (its nearest "
+      "members with Φ > 0 and Φ < 0) or its nominal LTy member"}},
     {Q::eta_trend,
      {"eta_trend", S::sweep, bit(R::sign), 0, 0, "",
       "slope dη*/da along a series: negative (shear thinning, SPEC §7)"}},
@@ -117,7 +126,8 @@ constexpr bool rows_complete() {
 static_assert(rows_complete(), "vocabulary: one row per Quantity, in enum order");
 
 constexpr std::array<std::string_view, kReferenceCount> kReferenceNames{
-    "expected", "grad", "ns", "baseline", "exact", "dsmc", "edmd", "lammps", "sign"};
+    "expected", "grad", "ns", "baseline", "exact", "dsmc", "edmd", "lammps", "sign",
+    "nominal"};
 constexpr std::array<std::string_view, static_cast<int>(ToleranceKind::count_)> kKindNames{
     "statistical", "discretization", "regression", "theory-limitation"};
 constexpr std::array<std::string_view, kMethodCount> kMethodNames{"dsmc", "edmd", "lammps"};

@@ -86,6 +86,24 @@ std::optional<Baseline> read_baseline(const std::string& dir, const std::string&
   }
 }
 
+// The deviation of every judged known-deviation rule, inside its band or not: what a later
+// run's deviation is compared with. Keyed by the verdict's id (a sweep's carries its series
+// when it has several: "Phi_transition [α 0.9 T+/T− 10]").
+namespace {
+json deviations(const std::vector<cases::Rule>& rules, const std::vector<Verdict>& verdicts) {
+  const auto known = [&](const std::string& id) {
+    return std::any_of(rules.begin(), rules.end(), [&](const cases::Rule& r) {
+      return r.known_deviation && (id == r.id || id.rfind(r.id + " [", 0) == 0);
+    });
+  };
+  json dev = json::object();
+  for (const Verdict& v : verdicts)
+    if (v.outcome != Outcome::skipped && std::isfinite(v.diff) && known(v.rule_id))
+      dev[v.rule_id] = value_json({v.diff, std::hypot(v.measured_err, v.expected_err)});
+  return dev;
+}
+}  // namespace
+
 json make_baseline(const Measurement& m, const cases::Case& c, cases::Method method,
                    std::uint64_t seed, const std::vector<Verdict>& verdicts, const Provenance& p) {
   json j;
@@ -115,17 +133,25 @@ json make_baseline(const Measurement& m, const cases::Case& c, cases::Method met
   }
   j["result"] = res;
   if (m.measured) j["class"] = std::string(theory::class_name(m.measured->classification.cls));
-  // The deviation of every judged known-deviation rule, inside its band or not: what a later
-  // run's deviation is compared with.
-  const auto known = [&](const std::string& id) {
-    return std::any_of(c.rules.begin(), c.rules.end(),
-                       [&](const cases::Rule& r) { return r.id == id && r.known_deviation; });
-  };
-  json dev = json::object();
-  for (const Verdict& v : verdicts)
-    if (v.outcome != Outcome::skipped && std::isfinite(v.diff) && known(v.rule_id))
-      dev[v.rule_id] = value_json({v.diff, std::hypot(v.measured_err, v.expected_err)});
-  j["deviations"] = dev;
+  j["deviations"] = deviations(c.rules, verdicts);
+  return j;
+}
+
+json make_sweep_baseline(const cases::Sweep& s, cases::Method method,
+                         const std::vector<Verdict>& verdicts, const Provenance& p) {
+  json j;
+  j["schema"] = "granval.baseline/2";
+  j["case"] = s.name;
+  j["method"] = std::string(cases::name(method));
+  j["preset"] = p.preset;
+  j["commit"] = p.commit;
+  j["date"] = p.date;
+  j["command"] = p.command;
+  j["seed"] = 0;
+  j["convention"] = kConvention;
+  j["members"] = s.members;
+  j["result"] = json::object();
+  j["deviations"] = deviations(s.rules, verdicts);
   return j;
 }
 

@@ -393,9 +393,13 @@ BudgetFit fit_budget(Plan& plan, int jobs, double budget_s) {
 void Harness::execute(Plan& plan) const {
   std::vector<RunRecord>& runs = plan.runs;
   std::size_t done = 0;
-  double left = 0.0;  // estimated CPU of the runs not finished
-  for (const RunRecord& r : runs)
-    if (std::isfinite(r.estimate_cpu_s)) left += r.estimate_cpu_s;
+  // Estimated CPU of the runs not finished; a run cut to a CPU allowance (--budget) ends there.
+  const auto planned = [](const RunRecord& r) {
+    if (!std::isfinite(r.estimate_cpu_s)) return 0.0;
+    return r.cpu_allowance_s > 0 ? std::min(r.estimate_cpu_s, r.cpu_allowance_s) : r.estimate_cpu_s;
+  };
+  double left = 0.0;
+  for (const RunRecord& r : runs) left += planned(r);
   std::mutex io;
   const bool talk = o_.progress && o_.mode != RunMode::reuse_only;
   const auto run_task = [&](std::size_t i) {
@@ -406,7 +410,7 @@ void Harness::execute(Plan& plan) const {
     execute_one(runs[i]);
     std::lock_guard<std::mutex> l(io);
     ++done;
-    if (std::isfinite(runs[i].estimate_cpu_s)) left -= runs[i].estimate_cpu_s;
+    left -= planned(runs[i]);
     if (talk)
       std::fprintf(stderr, "[%zu/%zu done] %s: %s (%.0f s)%s\n", done, runs.size(),
                    runs[i].key().c_str(), runs[i].error.empty() ? "ok" : runs[i].error.c_str(),
@@ -456,6 +460,7 @@ ValidationReport Harness::judge(Plan& plan) const {
     for (const RunRecord& r : plan.runs)
       if (member_of(s, r.c.name) && !r.peer_only)
         by_method[r.method].push_back({r.c.name, r.c.physics.alpha, r.c.physics.T_ratio,
+                                       r.c.physics.dU, r.c.expected_class,
                                        r.measurement ? &*r.measurement : nullptr});
     const std::size_t n = s.members.empty() ? s.grid_cases.size() : s.members.size();
     for (auto& [method, members] : by_method) {
@@ -466,7 +471,9 @@ ValidationReport Harness::judge(Plan& plan) const {
       sr.sweep = s.name;
       sr.method = method;
       for (const auto& m : members) sr.members.push_back(m.case_name);
-      sr.verdicts = judge_sweep(s.rules, members, o_.rules);
+      const auto baseline = read_baseline(o_.baselines_dir, plan.preset.name, s.name, method);
+      sr.verdicts =
+          judge_sweep(s.rules, members, o_.rules, baseline ? &baseline->deviations : nullptr);
       rep.sweeps.push_back(std::move(sr));
     }
   }

@@ -126,6 +126,16 @@ Resolved discrete(const Measurement& m, const cases::Rule& r, const JudgeContext
       want =
           q == Quantity::flow_class ? static_cast<int>(c) : (q == Quantity::gamma_sign ? sg : sp);
       out.x.note = "expected class " + *ctx.expected_class;
+      if (sg == 0 || sp == 0) {
+        // A nominal transition state: a sign at 0, which a run does not resolve; the measured
+        // signs with their significance say where the run lies.
+        const auto sig = [](const Value& v) {
+          return fmt::format("{} ({:.1f}σ)", format_value(v), std::fabs(v.value / v.err));
+        };
+        out.x.note += fmt::format(", a nominal transition state ({} = 0); measured γ = {}, "
+                                  "Φ = {}",
+                                  sg == 0 ? "γ" : "Φ", sig(me.gamma), sig(me.Phi));
+      }
       break;
     }
     case Reference::grad: {
@@ -195,6 +205,7 @@ Resolved discrete(const Measurement& m, const cases::Rule& r, const JudgeContext
     }
     case Reference::exact:
     case Reference::sign:
+    case Reference::nominal:
     case Reference::count_:
       throw std::logic_error("reference not allowed for a discrete quantity (loader bug)");
   }
@@ -329,6 +340,7 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
     }
     case Reference::expected:
     case Reference::sign:
+    case Reference::nominal:
     case Reference::count_:
       throw std::logic_error("reference not allowed for a numeric quantity (loader bug)");
   }

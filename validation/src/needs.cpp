@@ -84,6 +84,8 @@ std::vector<Need> needs_of(const cases::Case& c, cases::Method method, const std
         if (r.quantity == Quantity::Phi_transition)
           none(r, "no closed-form slope of Phi(a) to convert its band; the gamma target "
                   "fixes the members' sampling");
+        if (r.quantity == Quantity::gamma_crossing_dU || r.quantity == Quantity::Phi_crossing_dU)
+          none(r, "a crossing in ΔU: the members' sign and gamma targets fix their sampling");
         continue;
       }
       const double a0 = theory::a_LTu(c.physics.alpha, c.physics.d);

@@ -39,7 +39,8 @@ std::string exemption(Quantity q, Reference ref) {
   if (ref == Reference::exact)
     return "an exact law: the same reference in every case (its failure is tested on synthetic "
            "profiles)";
-  if (ref == Reference::expected) return "compares with the seed's class";
+  if (ref == Reference::expected && s != cases::Scope::sweep)
+    return "compares with the seed's class";
   return "";
 }
 
@@ -89,10 +90,12 @@ std::vector<RulePower> rule_power(const ValidationReport& r) {
     } else {
       // The spread: over the runs where it is judged, or over every run of the report when
       // those are fewer than 3. A sweep transition is a position in a: the spread of a over
-      // the sweep's members.
+      // the sweep's members (of ΔU for a crossing in ΔU).
       Range spread = own;
       std::string over = fmt::format("{} runs where it is judged", own.n);
       const SweepRecord* sweep = sweep_of.count(id) ? sweep_of[id] : nullptr;
+      // A crossing in ΔU is a position in ΔU: the spread of the members' ΔU.
+      const bool in_dU = *q == Quantity::gamma_crossing_dU || *q == Quantity::Phi_crossing_dU;
       // Fewer than 3 runs: the runs where any rule judges the quantity, else every run where it
       // has a value.
       const auto over_runs = [&](bool judged_only) {
@@ -107,7 +110,9 @@ std::vector<RulePower> rule_power(const ValidationReport& r) {
                 return v.quantity == p.quantity && v.outcome != Outcome::skipped;
               });
           if (judged_only && !judged) continue;
-          if (run.measurement)
+          if (sweep && in_dU)
+            x.add(run.c.physics.dU);
+          else if (run.measurement)
             if (const auto v = value_of(*run.measurement, sweep ? Quantity::a : *q))
               x.add(v->value);
         }
@@ -115,7 +120,8 @@ std::vector<RulePower> rule_power(const ValidationReport& r) {
       };
       if (sweep) {
         spread = over_runs(false);
-        over = fmt::format("the {} members of {} (a)", spread.n, sweep->sweep);
+        over = fmt::format("the {} members of {} ({})", spread.n, sweep->sweep,
+                           in_dU ? "ΔU" : "a");
       } else if (own.n < 3) {
         spread = over_runs(true);
         over = fmt::format("{} runs where {} is judged", spread.n, p.quantity);

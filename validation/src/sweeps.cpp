@@ -1,5 +1,6 @@
 // Sweep rules (sweeps.hpp): transitions of γ and Φ along a series against Grad's a_LTu and
-// a_LTy(δT*), and the trends of η* and λ* with a.
+// a_LTy(δT*), their crossings in ΔU against the seed's bracket and nominal member, and the
+// trends of η* and λ* with a.
 #include "granval/validation/sweeps.hpp"
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include <optional>
 
 #include "granval/cases/library.hpp"
+#include "granval/theory/classify.hpp"
 #include "granval/theory/coefficients.hpp"
 
 namespace granval::validation {
@@ -20,6 +22,7 @@ using cases::Quantity;
 
 struct Point {
   double a, a_err, y, y_err, dT;
+  const SweepMember* member;
 };
 
 double or0(double x) {
@@ -76,7 +79,10 @@ Quantity series_of(Quantity q) {
     case Quantity::gamma_transition:
       return Quantity::gamma;
     case Quantity::Phi_transition:
+    case Quantity::Phi_crossing_dU:
       return Quantity::Phi;
+    case Quantity::gamma_crossing_dU:
+      return Quantity::gamma;
     case Quantity::eta_trend:
       return Quantity::eta;
     case Quantity::lambda_trend:
@@ -86,7 +92,8 @@ Quantity series_of(Quantity q) {
   }
 }
 
-Verdict transition(const Check& c, Quantity q, const std::vector<Point>& pts, double alpha, int d) {
+Verdict transition(const Check& c, Quantity q, const std::vector<Point>& pts, double alpha, int d,
+                   const std::optional<Value>& recorded) {
   const bool gam = q == Quantity::gamma_transition;
   double dT = std::numeric_limits<double>::quiet_NaN();
   // γ goes − → + with increasing a (LTu); Φ goes + → − (CTy → CTu/XTy, LTy between).
@@ -111,7 +118,7 @@ Verdict transition(const Check& c, Quantity q, const std::vector<Point>& pts, do
   if (x && ref) {
     k.measured = *x;
     k.reference = {*ref, 0.0};
-    return compare(c, Mode::band, k);
+    return compare(c, Mode::band, k, recorded);
   }
   // One side has no transition: agreement only if neither has one.
   k.measured = {x ? 1.0 : 0.0, 0.0};
@@ -125,10 +132,69 @@ Verdict transition(const Check& c, Quantity q, const std::vector<Point>& pts, do
   return compare(c, Mode::equal, k);
 }
 
+// The ΔU where γ (Φ) changes sign, against the seed (issue 14, item 2). ΔU is an input, the
+// same in every convention; the crossing is interpolated between the neighbours in ΔU, its
+// error from their errors of γ (Φ). The seed's side of each member is the sign its expected
+// class gives γ (Φ): `expected` is the bracket between the nearest members on either side
+// (pass iff the crossing lies inside it, within n_sigma σ), `nominal` the ΔU of the member
+// whose class puts γ (Φ) at 0, the transition state the seed chose its ΔU to sit at.
+Verdict crossing_in_dU(const Check& c0, Quantity q, cases::Reference ref, std::vector<Point> pts,
+                       const std::optional<Value>& recorded) {
+  const bool gam = q == Quantity::gamma_crossing_dU;
+  const int from = gam ? -1 : +1;  // γ goes − → + with increasing shear, Φ + → −
+  for (Point& p : pts) p.a = p.member->dU, p.a_err = 0;
+  std::sort(pts.begin(), pts.end(), [](const Point& p, const Point& r) { return p.a < r.a; });
+  const auto seed_sign = [&](const Point& p) -> std::optional<int> {
+    if (!p.member->expected_class) return std::nullopt;
+    const auto s = theory::class_signs(theory::class_from_name(*p.member->expected_class));
+    if (!s) return std::nullopt;
+    return gam ? s->first : s->second;
+  };
+  const Point *lo = nullptr, *hi = nullptr, *nominal = nullptr;
+  for (const Point& p : pts) {
+    const auto s = seed_sign(p);
+    if (!s || hi) continue;
+    if (*s == from) lo = &p;
+    if (*s == -from) hi = &p;
+    if (*s == 0) nominal = &p;
+  }
+  Check c = c0;
+  const char* y = gam ? "γ" : "Φ";
+  const auto at = [](const Point* p) {
+    return fmt::format("{} (ΔU {:.4g}, {})", p->member->case_name, p->a,
+                       *p->member->expected_class);
+  };
+  Comparand k;
+  if (ref == cases::Reference::expected) {
+    if (!lo || !hi)
+      return skipped(c, fmt::format("the seed's classes give no bracket of the {} = 0 crossing",
+                                    y));
+    // Inside [lo, hi]: the bracket's half width is part of the allowance.
+    k.reference = {0.5 * (lo->a + hi->a), 0.0};
+    c.tol.abs += 0.5 * (hi->a - lo->a);
+    k.note = fmt::format("the seed's bracket {} … {}", at(lo), at(hi));
+  } else {
+    if (!nominal)
+      return skipped(c, fmt::format("no member whose seed class puts {} at 0", y));
+    k.reference = {nominal->a, 0.0};
+    k.note = fmt::format("the seed's nominal transition state {}", at(nominal));
+  }
+  double dT = 0;
+  if (const auto x = crossing(pts, from, &dT)) {
+    k.measured = *x;
+    return compare(c, Mode::band, k, recorded);
+  }
+  return failed(c, fmt::format("no sign change of {} along ΔU ({:.3g} at ΔU {:.4g} to {:.3g} at "
+                               "ΔU {:.4g}); {}",
+                               y, pts.front().y, pts.front().a, pts.back().y, pts.back().a,
+                               k.note));
+}
+
 }  // namespace
 
 std::vector<Verdict> judge_sweep(const std::vector<cases::Rule>& rules,
-                                 const std::vector<SweepMember>& members, const std::string& only) {
+                                 const std::vector<SweepMember>& members, const std::string& only,
+                                 const std::map<std::string, Value>* recorded) {
   std::map<std::pair<double, double>, std::vector<const SweepMember*>> series;
   for (const SweepMember& m : members) series[{m.alpha, m.T_ratio}].push_back(&m);
   std::vector<Verdict> out;
@@ -149,7 +215,7 @@ std::vector<Verdict> judge_sweep(const std::vector<cases::Rule>& rules,
           continue;
         }
         d = me->d;
-        pts.push_back({me->a.value, me->a.err, y->value, y->err, me->dT.value});
+        pts.push_back({me->a.value, me->a.err, y->value, y->err, me->dT.value, m});
       }
       if (!missing.empty() || pts.size() < 2) {
         out.push_back(failed(c, "needs measured members; missing: " +
@@ -157,8 +223,14 @@ std::vector<Verdict> judge_sweep(const std::vector<cases::Rule>& rules,
         continue;
       }
       std::sort(pts.begin(), pts.end(), [](const Point& p, const Point& q) { return p.a < q.a; });
-      if (r.quantity == Quantity::gamma_transition || r.quantity == Quantity::Phi_transition) {
-        out.push_back(transition(c, r.quantity, pts, key.first, d));
+      std::optional<Value> rec;
+      if (r.known_deviation && recorded)
+        if (const auto it = recorded->find(c.id); it != recorded->end()) rec = it->second;
+      if (r.quantity == Quantity::gamma_crossing_dU || r.quantity == Quantity::Phi_crossing_dU) {
+        out.push_back(crossing_in_dU(c, r.quantity, r.reference, pts, rec));
+      } else if (r.quantity == Quantity::gamma_transition ||
+                 r.quantity == Quantity::Phi_transition) {
+        out.push_back(transition(c, r.quantity, pts, key.first, d, rec));
       } else {
         Comparand k;
         k.measured = slope(pts);

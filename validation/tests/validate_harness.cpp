@@ -186,7 +186,7 @@ TEST(Sweep, TransitionLocatedAndComparedWithGradALTu) {
       m.gamma = {0.1 * (as[i] - aL * shift), 1e-4};
       m.eta = {1.3 - 0.5 * as[i], 0.01};
       ms[i].measured = m;
-      members.push_back({"m" + std::to_string(i), 0.9, 10.0, &ms[i]});
+      members.push_back({"m" + std::to_string(i), 0.9, 10.0, 0.0, std::nullopt, &ms[i]});
     }
     return members;
   };
@@ -210,6 +210,80 @@ TEST(Sweep, TransitionLocatedAndComparedWithGradALTu) {
   const auto miss = gv::judge_sweep({et}, members)[0];
   EXPECT_EQ(miss.outcome, gv::Outcome::fail);
   EXPECT_NE(miss.message.find("m1"), std::string::npos) << miss.message;
+}
+
+TEST(Sweep, CrossingsInDUAgainstTheSeedsBracketAndNominalMember) {
+  // Issue 14, item 2: systems A–F with the seed's ΔU and classes. γ = 0.004 (ΔU − x0): the γ
+  // crossing is at x0 exactly; the seed's bracket is C (11.3) … E (14), its nominal LTu D (11.85).
+  const double dU[6] = {5.5, 10.6, 11.3, 11.85, 14.0, 17.0};
+  const char* cls[6] = {"CTy", "LTy", "CTu/XTy", "LTu", "XTu", "XTu"};
+  std::vector<gv::Measurement> ms(6);
+  const auto make = [&](double x0) {
+    std::vector<gv::SweepMember> members;
+    for (int i = 0; i < 6; ++i) {
+      gv::Measured m;
+      m.d = 3;
+      m.alpha = 0.9;
+      m.a = {0.2 + 0.01 * dU[i], 1e-4};
+      m.gamma = {0.004 * (dU[i] - x0), 1e-4};
+      m.Phi = {-0.01 * (dU[i] - 9.0), 1e-3};  // Φ = 0 at ΔU 9: inside A … C, 1.6 from B
+      ms[i].measured = m;
+      members.push_back({std::string("system_") + char('A' + i), 0.9, 10.0, dU[i], cls[i],
+                         &ms[i]});
+    }
+    return members;
+  };
+  gc::Rule in = rule("g_in", Quantity::gamma_crossing_dU, Reference::expected, 2);
+  gc::Rule at = rule("g_at", Quantity::gamma_crossing_dU, Reference::nominal, 3);
+  at.known_deviation = true;
+  gc::Rule phi_in = rule("p_in", Quantity::Phi_crossing_dU, Reference::expected, 2);
+  gc::Rule phi_at = rule("p_at", Quantity::Phi_crossing_dU, Reference::nominal, 3);
+  const auto v = gv::judge_sweep({in, at, phi_in, phi_at}, make(12.5));
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v[0].outcome, gv::Outcome::pass) << v[0].message;
+  EXPECT_NEAR(v[0].measured, 12.5, 1e-9);
+  EXPECT_DOUBLE_EQ(v[0].expected, 0.5 * (11.3 + 14.0));
+  EXPECT_NEAR(v[0].allowed, 1.35 + 2 * v[0].measured_err, 1e-12);
+  EXPECT_NE(v[0].message.find("system_C (ΔU 11.3, CTu/XTy)"), std::string::npos) << v[0].message;
+  // 0.65 from D at σ ≈ 0.025: a known deviation (no baseline records it: not tracked).
+  EXPECT_EQ(v[1].outcome, gv::Outcome::known_deviation) << v[1].message;
+  EXPECT_DOUBLE_EQ(v[1].expected, 11.85);
+  EXPECT_NEAR(v[1].diff, 0.65, 1e-9);
+  EXPECT_EQ(v[2].outcome, gv::Outcome::pass) << v[2].message;
+  EXPECT_NEAR(v[2].measured, 9.0, 1e-9);
+  EXPECT_DOUBLE_EQ(v[2].expected, 0.5 * (5.5 + 11.3));
+  EXPECT_EQ(v[3].outcome, gv::Outcome::fail) << v[3].message;  // 1.6 from B, not a known dev.
+  EXPECT_DOUBLE_EQ(v[3].expected, 10.6);
+  // A sweep baseline records the deviation; a later run is tracked against it (regression band
+  // 3σ of both): the same distance matches, a crossing moved by 0.45 ΔU fails.
+  gc::Sweep sw;
+  sw.name = "series";
+  sw.rules = {in, at, phi_in, phi_at};
+  const auto j = gv::make_sweep_baseline(sw, gc::Method::dsmc, v,
+                                         {"ci", "granval baseline update", "c0ffee", "2026-01-01"});
+  ASSERT_TRUE(j["deviations"].contains("g_at")) << j.dump();
+  EXPECT_FALSE(j["deviations"].contains("g_in")) << "not a known-deviation rule";
+  const std::string dir = testing::TempDir() + "/sweep_baseline";
+  fs::remove_all(dir);
+  gv::write_baseline(dir, j);
+  const auto back = gv::read_baseline(dir, "ci", "series", gc::Method::dsmc);
+  ASSERT_TRUE(back);
+  const auto tracked = gv::judge_sweep({at}, make(12.5), "", &back->deviations)[0];
+  EXPECT_EQ(tracked.outcome, gv::Outcome::known_deviation) << tracked.message;
+  EXPECT_NE(tracked.message.find("matches"), std::string::npos) << tracked.message;
+  EXPECT_EQ(gv::judge_sweep({at}, make(12.95), "", &back->deviations)[0].outcome,
+            gv::Outcome::fail);
+  // At D the nominal rule passes; beyond E the bracket fails.
+  EXPECT_EQ(gv::judge_sweep({at}, make(11.85))[0].outcome, gv::Outcome::pass);
+  EXPECT_EQ(gv::judge_sweep({in}, make(15.0))[0].outcome, gv::Outcome::fail);
+  // No γ sign change along the series fails, saying so; without seed classes: skipped.
+  auto flat = make(20.0);
+  const auto none = gv::judge_sweep({in}, flat)[0];
+  EXPECT_EQ(none.outcome, gv::Outcome::fail);
+  EXPECT_NE(none.message.find("no sign change"), std::string::npos) << none.message;
+  auto anon = make(12.5);
+  for (auto& m : anon) m.expected_class.reset();
+  EXPECT_EQ(gv::judge_sweep({in}, anon)[0].outcome, gv::Outcome::skipped);
 }
 
 TEST(Baseline, RecordHasProvenanceRoundedDigitsAndDeviations) {

@@ -366,6 +366,18 @@ int baseline_update(const Options& o) {
                 gv::baseline_path(ho.baselines_dir, o.preset, r.c.name, r.method).c_str());
     ++written;
   }
+  for (const auto& sr : rep.sweeps) {
+    const auto s = std::find_if(plan.sweeps.begin(), plan.sweeps.end(),
+                                [&](const cases::Sweep& x) { return x.name == sr.sweep; });
+    if (s == plan.sweeps.end() ||
+        std::none_of(s->rules.begin(), s->rules.end(),
+                     [](const cases::Rule& x) { return x.known_deviation; }))
+      continue;  // nothing would read it
+    gv::write_baseline(ho.baselines_dir, gv::make_sweep_baseline(*s, sr.method, sr.verdicts, prov));
+    std::printf("wrote %s\n",
+                gv::baseline_path(ho.baselines_dir, o.preset, sr.sweep, sr.method).c_str());
+    ++written;
+  }
   std::printf("%d baselines written to %s/%s, %d not (review with git diff)\n", written,
               ho.baselines_dir.c_str(), o.preset.c_str(), failed);
   return failed ? 1 : 0;

@@ -62,6 +62,8 @@ enum class Quantity : std::uint8_t {
   // sweep
   gamma_transition,
   Phi_transition,
+  gamma_crossing_dU,
+  Phi_crossing_dU,
   eta_trend,
   lambda_trend,
   count_
@@ -78,6 +80,7 @@ enum class Reference : std::uint8_t {
   edmd,      // … by event-driven MD
   lammps,    // … by LAMMPS
   sign,      // sweep trends: the sign of a slope
+  nominal,   // sweep crossings: the ΔU of the member the seed labels the transition state
   count_
 };
 inline constexpr int kReferenceCount = static_cast<int>(Reference::count_);

@@ -1,4 +1,5 @@
-// Regression baselines (STYLE §5): validation/baselines/<preset>/<case>.<method>.json, written
+// Regression baselines (STYLE §5): validation/baselines/<preset>/<case>.<method>.json (and
+// <sweep>.<method>.json for a sweep's known deviations), written
 // only by `granval baseline update`, reviewed as a diff. A baseline records what one run
 // measured (every quantity with its error, rounded to the digits the error supports), the
 // deviations of its known-deviation rules (what "tracked known deviation" compares with), and
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "granval/cases/case.hpp"
+#include "granval/cases/library.hpp"
 #include "granval/validation/compare.hpp"
 #include "granval/validation/measurement.hpp"
 
@@ -40,6 +42,10 @@ struct Provenance {
 nlohmann::json make_baseline(const Measurement& m, const cases::Case& c, cases::Method method,
                              std::uint64_t seed, const std::vector<Verdict>& verdicts,
                              const Provenance& p);
+// The baseline of a sweep (<preset>/<sweep>.<method>.json, the same schema: "case" is the
+// sweep's name, no result, seed 0): the deviations of its known-deviation rules, per series.
+nlohmann::json make_sweep_baseline(const cases::Sweep& s, cases::Method method,
+                                   const std::vector<Verdict>& verdicts, const Provenance& p);
 void write_baseline(const std::string& dir, const nlohmann::json& b);
 
 // x rounded to the decimal place of the second significant digit of err (x itself if err is
