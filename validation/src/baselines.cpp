@@ -102,13 +102,13 @@ json deviations(const std::vector<cases::Rule>& rules, const std::vector<Verdict
       dev[v.rule_id] = value_json({v.diff, std::hypot(v.measured_err, v.expected_err)});
   return dev;
 }
-}  // namespace
 
-json make_baseline(const Measurement& m, const cases::Case& c, cases::Method method,
-                   std::uint64_t seed, const std::vector<Verdict>& verdicts, const Provenance& p) {
+// Schema and provenance: what every baseline starts with.
+json header(const std::string& name, cases::Method method, std::uint64_t seed,
+            const Provenance& p) {
   json j;
   j["schema"] = "granval.baseline/2";
-  j["case"] = c.name;
+  j["case"] = name;
   j["method"] = std::string(cases::name(method));
   j["preset"] = p.preset;
   j["commit"] = p.commit;
@@ -116,6 +116,13 @@ json make_baseline(const Measurement& m, const cases::Case& c, cases::Method met
   j["command"] = p.command;
   j["seed"] = seed;
   j["convention"] = kConvention;
+  return j;
+}
+}  // namespace
+
+json make_baseline(const Measurement& m, const cases::Case& c, cases::Method method,
+                   std::uint64_t seed, const std::vector<Verdict>& verdicts, const Provenance& p) {
+  json j = header(c.name, method, seed, p);
   j["settings"] = {{"N", cases::particles(c, method)},
                    {"layers", c.sampling.layers},
                    {"blocks", c.sampling.blocks},
@@ -139,16 +146,7 @@ json make_baseline(const Measurement& m, const cases::Case& c, cases::Method met
 
 json make_sweep_baseline(const cases::Sweep& s, cases::Method method,
                          const std::vector<Verdict>& verdicts, const Provenance& p) {
-  json j;
-  j["schema"] = "granval.baseline/2";
-  j["case"] = s.name;
-  j["method"] = std::string(cases::name(method));
-  j["preset"] = p.preset;
-  j["commit"] = p.commit;
-  j["date"] = p.date;
-  j["command"] = p.command;
-  j["seed"] = 0;
-  j["convention"] = kConvention;
+  json j = header(s.name, method, 0, p);
   j["members"] = s.members;
   j["result"] = json::object();
   j["deviations"] = deviations(s.rules, verdicts);
