@@ -287,13 +287,18 @@ std::vector<std::vector<std::size_t>> run_order(const Plan& plan) {
     const double e = plan.runs[i].estimate_cpu_s;
     return std::isfinite(e) ? e : 0.0;
   };
-  // A method whose simulator runs one run at a time per process gets one task for all its runs.
-  const auto serial = [](Method m) {
+  // A method whose simulator runs one run at a time per process gets one task for all its runs
+  // (asked once per method).
+  std::map<Method, bool> one_at_a_time;
+  const auto serial = [&](Method m) {
+    if (const auto it = one_at_a_time.find(m); it != one_at_a_time.end()) return it->second;
+    bool s = false;
     try {
-      return sim::make_simulator(cases::name(m))->one_run_at_a_time();
+      s = sim::make_simulator(cases::name(m))->one_run_at_a_time();
     } catch (const std::invalid_argument&) {
-      return false;  // not built: its runs fail at once
+      // not built: its runs fail at once
     }
+    return one_at_a_time[m] = s;
   };
   std::vector<std::vector<std::size_t>> tasks;
   std::map<Method, std::size_t> chain;  // method → its task
@@ -396,7 +401,7 @@ void Harness::execute(Plan& plan) const {
   // Estimated CPU of the runs not finished; a run cut to a CPU allowance (--budget) ends there.
   const auto planned = [](const RunRecord& r) {
     if (!std::isfinite(r.estimate_cpu_s)) return 0.0;
-    return r.cpu_allowance_s > 0 ? std::min(r.estimate_cpu_s, r.cpu_allowance_s) : r.estimate_cpu_s;
+    return r.cpu_allowance_s > 0 ? r.cpu_allowance_s : r.estimate_cpu_s;  // an allowance is less
   };
   double left = 0.0;
   for (const RunRecord& r : runs) left += planned(r);

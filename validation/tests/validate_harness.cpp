@@ -212,6 +212,15 @@ TEST(Sweep, TransitionLocatedAndComparedWithGradALTu) {
   EXPECT_NE(miss.message.find("m1"), std::string::npos) << miss.message;
 }
 
+// A baseline written to a fresh directory under the test's TempDir and read back (ci, dsmc).
+std::optional<gv::Baseline> write_and_read(const std::string& sub, const nlohmann::json& j,
+                                           const std::string& name) {
+  const std::string dir = testing::TempDir() + "/" + sub;
+  fs::remove_all(dir);
+  gv::write_baseline(dir, j);
+  return gv::read_baseline(dir, "ci", name, gc::Method::dsmc);
+}
+
 TEST(Sweep, CrossingsInDUAgainstTheSeedsBracketAndNominalMember) {
   // Issue 14, item 2: systems A–F with the seed's ΔU and classes. γ = 0.004 (ΔU − x0): the γ
   // crossing is at x0 exactly; the seed's bracket is C (11.3) … E (14), its nominal LTu D (11.85).
@@ -263,10 +272,7 @@ TEST(Sweep, CrossingsInDUAgainstTheSeedsBracketAndNominalMember) {
                                          {"ci", "granval baseline update", "c0ffee", "2026-01-01"});
   ASSERT_TRUE(j["deviations"].contains("g_at")) << j.dump();
   EXPECT_FALSE(j["deviations"].contains("g_in")) << "not a known-deviation rule";
-  const std::string dir = testing::TempDir() + "/sweep_baseline";
-  fs::remove_all(dir);
-  gv::write_baseline(dir, j);
-  const auto back = gv::read_baseline(dir, "ci", "series", gc::Method::dsmc);
+  const auto back = write_and_read("sweep_baseline", j, "series");
   ASSERT_TRUE(back);
   const auto tracked = gv::judge_sweep({at}, make(12.5), "", &back->deviations)[0];
   EXPECT_EQ(tracked.outcome, gv::Outcome::known_deviation) << tracked.message;
@@ -304,17 +310,15 @@ TEST(Baseline, RecordHasProvenanceRoundedDigitsAndDeviations) {
   EXPECT_EQ(j["settings"]["N"], 200000);
   EXPECT_TRUE(j["deviations"].contains("lambda_vs_grad")) << j["deviations"].dump();
   EXPECT_FALSE(j["deviations"].contains("theta_x_vs_grad")) << "not a known-deviation rule";
-  const std::string dir = testing::TempDir() + "/baselines_rt";
-  fs::remove_all(dir);
-  gv::write_baseline(dir, j);
-  const auto back = gv::read_baseline(dir, "ci", "system_C", gc::Method::dsmc);
+  const auto back = write_and_read("baselines_rt", j, "system_C");
   ASSERT_TRUE(back);
   EXPECT_EQ(back->commit, "c0ffee");
   EXPECT_EQ(back->seed, 42u);
   EXPECT_EQ(back->values.at(Quantity::gamma).value,
             gv::round_to_error(m.measured->gamma.value, m.measured->gamma.err));
   EXPECT_TRUE(back->deviations.count("lambda_vs_grad"));
-  EXPECT_FALSE(gv::read_baseline(dir, "default", "system_C", gc::Method::dsmc))
+  EXPECT_FALSE(gv::read_baseline(testing::TempDir() + "/baselines_rt", "default", "system_C",
+                                 gc::Method::dsmc))
       << "baselines are per preset";
 }
 
