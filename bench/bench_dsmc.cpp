@@ -41,7 +41,7 @@ void run(benchmark::State& state, const cases::Case& c) {
   state.counters["moves_per_cpu_s"] = moves / cpu;
   state.counters["collisions_per_cpu_s"] = coll / cpu;
   state.counters["collisions_per_move"] = coll / moves;
-  state.counters["bytes_per_particle"] = sim::DsmcStepper::bytes_per_particle();
+  state.counters["bytes_per_particle"] = s.bytes_per_particle();
   state.counters["cells"] = s.cells();
   state.counters["dt"] = s.dt();
 }

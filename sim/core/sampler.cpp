@@ -14,30 +14,6 @@ LayerSampler::LayerSampler(int d, double h, int layers, double n_mean, std::int6
   if (particles < 1) throw std::invalid_argument("sampler: need at least one particle");
 }
 
-int LayerSampler::layer_of(double y) const {
-  const int k = static_cast<int>(std::floor((y + 0.5 * h_) / dy_));
-  return std::clamp(k, 0, layers_ - 1);
-}
-
-void LayerSampler::add(double y, const Vec3& v) {
-  const int k = layer_of(y);
-  const double v2 = norm2(v);
-  double* a = &slot(k, kCount);
-  a[kCount] += 1.0;
-  a[kVx] += v.x;
-  a[kVy] += v.y;
-  a[kVz] += v.z;
-  a[kXX] += v.x * v.x;
-  a[kYY] += v.y * v.y;
-  a[kZZ] += v.z * v.z;
-  a[kXY] += v.x * v.y;
-  a[kXZ] += v.x * v.z;
-  a[kYZ] += v.y * v.z;
-  a[kV2X] += v2 * v.x;
-  a[kV2Y] += v2 * v.y;
-  a[kV2Z] += v2 * v.z;
-}
-
 void LayerSampler::add_collision(double y, double weight) {
   slot(layer_of(y), kColl) += weight;
 }

@@ -3,7 +3,9 @@
 //      at the crossing time and continues with the new velocity for the rest of the step
 //      (looping if it reaches a wall again); periodic wrap when walls = false (Lees–Edwards:
 //      v_x jumps by U+ − U− at the seam);
-//   2. counting sort of the particles by collision cell (O(N), structure of arrays);
+//   2. the particles are stored in cell order, each cell a range of slots with room to spare:
+//      only those that left their cell during the move are taken out and appended to their new
+//      cell (a full counting sort only at re-binning, or when a cell runs out of room);
 //   3. collisions in every cell by Bird's no-time-counter scheme with the rate ∝ |g| of hard
 //      spheres/disks and σ̂ drawn as SPEC §1 says; post-collision velocities by the direct
 //      rule with restitution α.
@@ -14,6 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -35,6 +40,42 @@ constexpr int kMinPerCell = 8;        // fewer simulated particles per cell: cel
 constexpr int kHistPerCell = 64;      // fine density histogram bins per cell (re-binning)
 constexpr int kLutPerCell = 8;        // cell lookup table: bins per cell, at least
 constexpr int kLutMaxBins = 1 << 22;  // … and bins in all, at most
+// Room in each cell beyond its particles when the cells are packed: the counts drift between
+// re-binnings (≈ sqrt(arrivals) per step, and by the evolving profile in a warm-up); a cell that
+// runs out of room triggers a re-pack (rare: counted in repacks_).
+constexpr double kSlack = 0.25;
+constexpr std::int64_t kSlackMin = 16;
+
+// y[i] += vy[i] tau for i in [s, e) where the result stays in [lo, hi); the others keep their
+// y and are listed in out (ascending); returns their count. Branch-free: ~6% of the particles
+// leave their cell per step at the usual dt, too many for a predicted branch (the compiler
+// turns the scalar select back into branches, hence SSE2, which every x86-64 has).
+std::int64_t drift(double* __restrict y, const double* __restrict vy, std::int64_t s,
+                   std::int64_t e, double tau, double lo, double hi, std::int64_t* __restrict out) {
+  std::int64_t n = 0, i = s;
+#if defined(__SSE2__)
+  const __m128d t = _mm_set1_pd(tau), l = _mm_set1_pd(lo), u = _mm_set1_pd(hi);
+  for (; i + 2 <= e; i += 2) {
+    const __m128d y0 = _mm_loadu_pd(y + i);
+    const __m128d y1 = _mm_add_pd(y0, _mm_mul_pd(_mm_loadu_pd(vy + i), t));
+    const __m128d m = _mm_or_pd(_mm_cmplt_pd(y1, l), _mm_cmpge_pd(y1, u));
+    _mm_storeu_pd(y + i, _mm_or_pd(_mm_and_pd(m, y0), _mm_andnot_pd(m, y1)));
+    const int bits = _mm_movemask_pd(m);
+    out[n] = i;
+    n += bits & 1;
+    out[n] = i + 1;
+    n += bits >> 1;
+  }
+#endif
+  for (; i < e; ++i) {
+    const double yy = y[i] + vy[i] * tau;
+    if (yy < lo || yy >= hi)
+      out[n++] = i;
+    else
+      y[i] = yy;
+  }
+  return n;
+}
 
 }  // namespace
 
@@ -111,10 +152,11 @@ class Engine final : public RunMethod {
     for (std::int64_t j = 0; j < n; ++j) {
       const bool snap = taken < m && j == next;
       if (snap) next += s, ++taken;
-      step(snap);
+      step(snap, j > 0);
       t_ = t0 + static_cast<double>(j + 1) * dt_;
       tick();
     }
+    finish_step();
     t_ = t0 + duration;
     smp_ = nullptr;
     diag_on_ = false;
@@ -145,7 +187,8 @@ class Engine final : public RunMethod {
   // and tallies are empty: the particles, the clock, the counters, the RNG and the diagnostics
   // of the blocks so far are the whole state.
   void save(Checkpoint& k) override {
-    k.f64["y"] = y_, k.f64["vx"] = vx_, k.f64["vy"] = vy_, k.f64["vz"] = vz_;
+    k.f64["y"] = live(y_), k.f64["vx"] = live(vx_), k.f64["vy"] = live(vy_),
+    k.f64["vz"] = live(vz_);
     k.put("t", t_);
     k.put_int("collisions", collisions_), k.put_int("moves", moves_);
     k.put_rng("rng", rng_.state());
@@ -182,7 +225,7 @@ class Engine final : public RunMethod {
   void fill_meta(RunMeta& m) const override {
     m.cost.collisions = collisions_;
     m.cost.particle_moves = moves_;
-    m.cost.bytes_per_particle = DsmcStepper::bytes_per_particle();
+    m.cost.bytes_per_particle = bytes_per_particle();
   }
 
   const DsmcDiagnostics& diagnostics() {
@@ -210,6 +253,16 @@ class Engine final : public RunMethod {
   std::int64_t moves() const { return moves_; }
   std::int64_t collisions() const { return collisions_; }
   int cells() const { return M_; }
+  // Storage per particle: y, v_x, v_y, v_z in slots with the cells' spare room, the pack's
+  // buffers (idle between packs) and the scratch lists; a step touches only the first.
+  double bytes_per_particle() const {
+    const double bytes =
+        sizeof(double) * static_cast<double>(4 * (y_.capacity() + by_.capacity())) +
+        sizeof(std::int32_t) * static_cast<double>(pack_cell_.capacity()) +
+        sizeof(Moved) * static_cast<double>(moved_.capacity()) +
+        sizeof(std::int64_t) * static_cast<double>(out_.capacity() + arrivals_.capacity());
+    return bytes / static_cast<double>(N_);
+  }
   double dt() const { return dt_; }
 
  private:
@@ -244,8 +297,64 @@ class Engine final : public RunMethod {
 
   void resize_particles() {
     const auto n = static_cast<std::size_t>(N_);
-    for (auto* v : {&y_, &vx_, &vy_, &vz_, &by_, &bvx_, &bvy_, &bvz_}) v->assign(n, 0.0);
-    ci_.assign(n, 0);
+    for (auto* v : {&y_, &vx_, &vy_, &vz_}) v->assign(n, 0.0);
+    packed_ = false;
+  }
+
+  // The particles in slot order, without the free slots of each cell (checkpoints, re-binning).
+  std::vector<double> live(const std::vector<double>& a) const {
+    if (!packed_) return a;
+    std::vector<double> out;
+    out.reserve(static_cast<std::size_t>(N_));
+    for (int k = 0; k < M_; ++k)
+      out.insert(out.end(), a.begin() + base_[k], a.begin() + base_[k] + n_[k]);
+    return out;
+  }
+
+  // Packed → contiguous slots 0 … N−1, in the same order (the re-binning's input): each
+  // cell's particles shift down over the free slots below them.
+  void unpack() {
+    if (!packed_) return;
+    std::int64_t to = 0;
+    for (int k = 0; k < M_; ++k) {
+      if (to != base_[k])  // std::copy to a lower, overlapping range is defined
+        for (auto* v : {&y_, &vx_, &vy_, &vz_})
+          std::copy(v->begin() + base_[k], v->begin() + base_[k] + n_[k], v->begin() + to);
+      to += n_[k];
+    }
+    for (auto* v : {&y_, &vx_, &vy_, &vz_}) v->resize(static_cast<std::size_t>(to));
+    packed_ = false;
+  }
+
+  // Contiguous → packed: a counting sort by cell, each cell's range of slots with kSlack room
+  // to spare. The order within a cell is the input order.
+  void pack() {
+    const auto n = static_cast<std::int64_t>(y_.size());
+    std::vector<std::int32_t>& cell = pack_cell_;
+    cell.resize(static_cast<std::size_t>(n));
+    std::vector<std::int64_t> cnt(M_, 0);
+    for (std::int64_t i = 0; i < n; ++i) ++cnt[cell[i] = cell_of(y_[i])];
+    base_.assign(M_ + 1, 0);
+    for (int k = 0; k < M_; ++k)
+      base_[k + 1] =
+          base_[k] + cnt[k] + std::max(kSlackMin, static_cast<std::int64_t>(kSlack * cnt[k]));
+    n_.assign(M_, 0);
+    arrivals_.assign(M_, 0);
+    // Into the buffers of the last pack (kept: fresh pages cost more than the sort).
+    const auto cap = static_cast<std::size_t>(base_[M_]);
+    for (auto* v : {&by_, &bvx_, &bvy_, &bvz_}) {
+      if (v->capacity() < cap) std::vector<double>().swap(*v), v->reserve(cap);  // not 2×
+      v->resize(cap);
+    }
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t p = base_[cell[i]] + n_[cell[i]]++;
+      by_[p] = y_[i], bvx_[p] = vx_[i], bvy_[p] = vy_[i], bvz_[p] = vz_[i];
+    }
+    for (int k = 0; k < M_; ++k)  // free slots: defined values (checkpoints skip them)
+      for (std::int64_t p = base_[k] + n_[k]; p < base_[k + 1]; ++p)
+        by_[p] = bvx_[p] = bvy_[p] = bvz_[p] = 0.0;
+    y_.swap(by_), vx_.swap(bvx_), vy_.swap(bvy_), vz_.swap(bvz_);
+    packed_ = true;
   }
 
   // Cell of height y: a lookup table whose bins are at most half the narrowest cell wide, so a
@@ -258,6 +367,7 @@ class Engine final : public RunMethod {
   // New collision cells from the current particle positions (equal counts per cell), and the
   // longest time step from the shortest local mean collision time λ_c / c̄_c of the cells.
   void rebin() {
+    unpack();
     edges_.assign(M_ + 1, 0.0);
     edges_[0] = g_.y_lo;
     edges_[M_] = g_.y_hi;
@@ -330,6 +440,7 @@ class Engine final : public RunMethod {
         c_.sampling.sample_interval > 0
             ? std::max<std::int64_t>(1, std::llround(c_.sampling.sample_interval / dt_max_))
             : std::max<std::int64_t>(1, std::llround(0.5 / c_.dsmc.dt_per_tcoll));
+    pack();
   }
 
   // Re-emission of a particle that left [y_lo, y_hi] during the step: the wall kernel acts at
@@ -356,97 +467,151 @@ class Engine final : public RunMethod {
     return yy;
   }
 
-  // Free flight of every particle for tau (walls or periodic wrap); with count, also the
-  // cell index and the per-cell counts for the sort.
-  // Raw pointers and local copies in the hot loops: stores through int/int64 pointers could
-  // otherwise alias members (lut_bins_, moves_) and force reloads every iteration.
-  template <bool kCount>
-  void move(double tau) {
-    const double ylo = g_.y_lo, yhi = g_.y_hi, h = g_.h, scale = lut_scale_;
-    const bool walls = g_.walls;
+  // Free flight for tau of the particles of cell k (walls or periodic wrap). The common case,
+  // a particle that stays within its cell, is one multiply-add and two compares; the others
+  // (listed in out_) take the wall kernel or the wrap, and with kRelocate those now in another
+  // cell are moved to moved_ and their slots refilled from the end of the cell.
+  // Raw pointers and local copies in the hot loop: stores through double pointers could
+  // otherwise alias members and force reloads every iteration.
+  template <bool kRelocate>
+  void move_cell(int k, double tau) {
+    const std::int64_t s = base_[k], e = s + n_[k];
+    const double lo = edges_[k], hi = edges_[k + 1];
+    std::int64_t* out = out_.data();
+    const std::int64_t nout = drift(y_.data(), vy_.data(), s, e, tau, lo, hi, out);
+    if (nout == 0) return;
+    const double ylo = g_.y_lo, yhi = g_.y_hi, h = g_.h;
     // Lees–Edwards (walls = false, ΔU ≠ 0): the periodic images above move at U+ − U− relative
     // to the box, so a particle crossing the top re-enters at the bottom that much slower.
     const double shear_jump = g_.U_hi - g_.U_lo;
-    const int bmax = lut_bins_ - 1;
-    double* __restrict y = y_.data();
-    double* __restrict vx = vx_.data();
-    const double* __restrict vy = vy_.data();
-    const int* __restrict lut = lut_.data();
-    const double* __restrict next = lut_next_.data();
-    std::int32_t* __restrict ci = ci_.data();
-    std::int64_t* __restrict count = count_.data();
-    const std::int64_t n = N_;
-    for (std::int64_t i = 0; i < n; ++i) {
-      double yy = y[i] + vy[i] * tau;
-      if (yy < ylo || yy > yhi) [[unlikely]] {
-        if (walls) {
+    std::int64_t left = 0;  // of out_[0 … left), those that changed cell (ascending slots)
+    for (std::int64_t o = 0; o < nout; ++o) {
+      const std::int64_t i = out[o];
+      double yy = y_[i] + vy_[i] * tau;
+      if (yy < ylo || yy > yhi) {
+        if (g_.walls) {
           yy = wall_flight(i, tau);
         } else {
           const double wraps = std::floor((yy - ylo) / h);
           yy -= h * wraps;
-          vx[i] -= wraps * shear_jump;
+          vx_[i] -= wraps * shear_jump;
           if (yy >= yhi) yy = ylo;  // round-off at the seam
         }
       }
-      y[i] = yy;
-      if constexpr (kCount) {
-        const int b = std::min(static_cast<int>((yy - ylo) * scale), bmax);  // yy >= ylo
-        const int k = lut[b] + (yy >= next[b] ? 1 : 0);
-        ci[i] = k;
-        ++count[k + 1];
+      y_[i] = yy;
+      if constexpr (kRelocate) {
+        const int to = cell_of(yy);
+        if (to != k) {
+          moved_.push_back({y_[i], vx_[i], vy_[i], vz_[i], to});
+          out[left++] = i;
+        }
       }
     }
+    // Remove from the highest slot down, each filled from the cell's last particle (already
+    // moved this step, or itself leaving and then removed first).
+    std::int64_t last = e - 1;
+    for (std::int64_t o = left - 1; o >= 0; --o, --last) {
+      const std::int64_t i = out[o];
+      y_[i] = y_[last], vx_[i] = vx_[last], vy_[i] = vy_[last], vz_[i] = vz_[last];
+    }
+    n_[k] -= left;
   }
 
-  void step(bool snap) {
-    // 1. move (with a snapshot at mid-flight when sampling), cell index, counts
-    count_.assign(M_ + 1, 0);
-    if (snap) {
-      move<false>(0.5 * dt_);
-      snapshot();
-      move<true>(0.5 * dt_);
-    } else {
-      move<true>(dt_);
-    }
-    moves_ += N_;
-    // 2. counting sort into cells
-    for (int k = 0; k < M_; ++k) count_[k + 1] += count_[k];
-    start_ = count_;
-    {
-      std::int64_t* __restrict off = count_.data();
-      const std::int32_t* __restrict ci = ci_.data();
-      const double* __restrict y = y_.data(), * __restrict vx = vx_.data(), * __restrict vy = vy_.data(), * __restrict vz = vz_.data();
-      double* __restrict by = by_.data(), * __restrict bvx = bvx_.data(), * __restrict bvy = bvy_.data(), * __restrict bvz = bvz_.data();
-      const std::int64_t n = N_;
-      for (std::int64_t i = 0; i < n; ++i) {
-        const std::int64_t p = off[ci[i]]++;
-        by[p] = y[i], bvx[p] = vx[i], bvy[p] = vy[i], bvz[p] = vz[i];
+  std::int64_t max_cell_count() const {
+    std::int64_t m = 0;
+    for (int k = 0; k < M_; ++k) m = std::max(m, n_[k]);
+    return m;
+  }
+
+  // Appends the particles that changed cell to their new cells, in the order they left; if a
+  // cell has no room for its arrivals, re-packs everything (same cells) with fresh room.
+  void settle_moved() {
+    bool fits = true;
+    for (int k = 0; k < M_; ++k) arrivals_[k] = 0;
+    for (const Moved& m : moved_) ++arrivals_[m.to];
+    for (int k = 0; k < M_ && fits; ++k) fits = n_[k] + arrivals_[k] <= base_[k + 1] - base_[k];
+    if (fits) {
+      for (const Moved& m : moved_) {
+        const std::int64_t p = base_[m.to] + n_[m.to]++;
+        y_[p] = m.y, vx_[p] = m.vx, vy_[p] = m.vy, vz_[p] = m.vz;
       }
+    } else {
+      unpack();
+      for (const Moved& m : moved_) {
+        y_.push_back(m.y), vx_.push_back(m.vx), vy_.push_back(m.vy), vz_.push_back(m.vz);
+      }
+      pack();
+      ++repacks_;
     }
-    y_.swap(by_), vx_.swap(bvx_), vy_.swap(bvy_), vz_.swap(bvz_);
-    // 3. collisions
+    moved_.clear();
+  }
+
+  // One step: the free flight (with a snapshot at mid-flight when sampling), then the
+  // collisions. The collisions of a step are done cell by cell in the next step's pass, each
+  // cell just before its particles fly (its data is then in cache once for both), and those of
+  // the segment's last step by finish_step(): the same sequence as move, collide, move, …,
+  // because a cell's collisions involve only its own particles, and those that changed cell
+  // join their new cell only after every cell has flown.
+  void step(bool snap, bool collide_first) {
+    out_.resize(static_cast<std::size_t>(max_cell_count()));
+    for (int k = 0; k < M_; ++k) {
+      if (collide_first) collide_cell(k);
+      if (snap)
+        move_cell<false>(k, 0.5 * dt_);
+      else
+        move_cell<true>(k, dt_);
+    }
+    if (snap) {
+      snapshot();
+      for (int k = 0; k < M_; ++k) move_cell<true>(k, 0.5 * dt_);
+    }
+    settle_moved();
+    moves_ += N_;
+  }
+  void finish_step() {
     for (int k = 0; k < M_; ++k) collide_cell(k);
   }
 
   // Bird's NTC in one cell: candidates ½ n_c (n_c − 1) σ_T g_max dt / V_c (stochastically
   // rounded), each accepted with probability |g|/g_max.
   void collide_cell(int k) {
-    const std::int64_t s = start_[k], nc = start_[k + 1] - s;
+    const std::int64_t s = base_[k], nc = n_[k];
     if (nc < 2) return;
     const double Vc = A_ * width_[k];
     const double expect = 0.5 * static_cast<double>(nc) * static_cast<double>(nc - 1) * sigma_t_ *
                           gmax_[k] * dt_ / Vc;
     const auto ncand = static_cast<std::int64_t>(expect + rng_.uniform());
     const double alpha = g_.alpha;
-    for (std::int64_t c = 0; c < ncand; ++c) {
-      const std::int64_t ir = static_cast<std::int64_t>(rng_.below(nc));
-      std::int64_t jr = static_cast<std::int64_t>(rng_.below(nc - 1));
-      if (jr >= ir) ++jr;
-      const std::int64_t i = s + ir, j = s + jr;
-      const double gx = vx_[i] - vx_[j], gy = vy_[i] - vy_[j], gz = vz_[i] - vz_[j];
-      const double g = std::sqrt(gx * gx + gy * gy + gz * gz);
-      if (g > gmax_[k]) gmax_[k] = g;
-      if (rng_.uniform() * gmax_[k] >= g) continue;
+    // Candidates in batches: the pairs of a batch are drawn first and their velocities
+    // prefetched, so that the cache misses of a batch overlap instead of queuing one by one.
+    constexpr int kBatch = 16;
+    std::int64_t pi[kBatch], pj[kBatch];
+    for (std::int64_t c0 = 0; c0 < ncand; c0 += kBatch) {
+      const int nb = static_cast<int>(std::min<std::int64_t>(kBatch, ncand - c0));
+      for (int b = 0; b < nb; ++b) {
+        const std::int64_t ir = static_cast<std::int64_t>(rng_.below(nc));
+        std::int64_t jr = static_cast<std::int64_t>(rng_.below(nc - 1));
+        if (jr >= ir) ++jr;
+        pi[b] = s + ir, pj[b] = s + jr;
+        for (const std::int64_t q : {pi[b], pj[b]}) {
+          __builtin_prefetch(&vx_[q]), __builtin_prefetch(&vy_[q]), __builtin_prefetch(&vz_[q]);
+        }
+      }
+      for (int b = 0; b < nb; ++b) collide_pair(k, pi[b], pj[b], alpha);
+    }
+  }
+
+  // One NTC candidate pair of cell k: accepted with probability |g|/g_max (g_max ratchets up
+  // when exceeded), then the collision. The test compares squares: a rejected pair (most of
+  // them) costs no square root.
+  void collide_pair(int k, std::int64_t i, std::int64_t j, double alpha) {
+    const double gx = vx_[i] - vx_[j], gy = vy_[i] - vy_[j], gz = vz_[i] - vz_[j];
+    const double g2 = gx * gx + gy * gy + gz * gz;
+    if (g2 > gmax_[k] * gmax_[k]) gmax_[k] = std::sqrt(g2);
+    const double ug = rng_.uniform() * gmax_[k];
+    if (ug * ug >= g2) return;
+    {
+      const double g = std::sqrt(g2);
       // σ̂ about ĝ with density ∝ ĝ·σ̂ on the hemisphere (SPEC §1).
       double sx, sy, sz, cth;
       const double gxn = gx / g, gyn = gy / g, gzn = gz / g;
@@ -514,12 +679,14 @@ class Engine final : public RunMethod {
   // flying particles, so sampling at the step boundary (after collisions) biases P_xy by
   // −(dt/2) ∂_y⟨n v_x v_y²⟩ ≈ −(dt/2) P_yy ∂_y u_x (6% at dt = 0.2 τ_min in system A; measured).
   void snapshot() {
-    for (std::int64_t i = 0; i < N_; ++i) {
-      const Vec3 v{vx_[i], vy_[i], vz_[i]};
-      smp_->add(y_[i], v);
-      if (diag_on_) {
-        const double v2 = norm2(v);
-        v4_layer_[smp_->layer_of(y_[i])] += v2 * v2;
+    for (int k = 0; k < M_; ++k) {
+      for (std::int64_t i = base_[k], e = base_[k] + n_[k]; i < e; ++i) {
+        const Vec3 v{vx_[i], vy_[i], vz_[i]};
+        smp_->add(y_[i], v);
+        if (diag_on_) {
+          const double v2 = norm2(v);
+          v4_layer_[smp_->layer_of(y_[i])] += v2 * v2;
+        }
       }
     }
     smp_->end_snapshot();
@@ -568,9 +735,22 @@ class Engine final : public RunMethod {
   double A_ = 0, sigma_t_ = 0;
   ThermalWall wlo_, whi_;
   Rng rng_;
-  // particles (structure of arrays) and the sort buffers
-  std::vector<double> y_, vx_, vy_, vz_, by_, bvx_, bvy_, bvz_;
-  std::vector<std::int32_t> ci_;
+  // Particles (structure of arrays). Packed: cell k holds slots base_[k] … base_[k] + n_[k] − 1
+  // of base_[k] … base_[k + 1] − 1; otherwise (after a fresh start or a load, until the
+  // re-binning) slots 0 … N − 1.
+  std::vector<double> y_, vx_, vy_, vz_;
+  std::vector<double> by_, bvx_, bvy_, bvz_;  // the pack's output, kept between packs
+  std::vector<std::int32_t> pack_cell_;       // the pack's cell of each particle
+  bool packed_ = false;
+  std::vector<std::int64_t> base_, n_;
+  struct Moved {
+    double y, vx, vy, vz;
+    int to;
+  };
+  std::vector<Moved> moved_;            // changed cell in this step's move, in order
+  std::vector<std::int64_t> out_;       // scratch: slots that left their cell's bounds
+  std::vector<std::int64_t> arrivals_;  // scratch: per cell, particles in moved_
+  std::int64_t repacks_ = 0;            // re-packs for want of room (not at re-binning)
   // collision cells
   int M_ = 1;
   std::vector<double> edges_, width_, gmax_;
@@ -578,7 +758,6 @@ class Engine final : public RunMethod {
   std::vector<double> lut_next_;  // upper edge of the cell lut_[b]
   int lut_bins_ = 1;
   double lut_scale_ = 1;
-  std::vector<std::int64_t> count_, start_;
   bool rebin_pending_ = true;
   double dt_max_ = 0;              // step bound from the last re-binning
   double dt_ = 0;                  // step of the current segment (≤ dt_max_, divides it exactly)
@@ -627,8 +806,8 @@ int DsmcStepper::cells() const {
 double DsmcStepper::dt() const {
   return e_->dt();
 }
-double DsmcStepper::bytes_per_particle() {
-  return 8.0 * sizeof(double) + sizeof(std::int32_t);
+double DsmcStepper::bytes_per_particle() const {
+  return e_->bytes_per_particle();
 }
 
 std::unique_ptr<Simulator> make_dsmc() {

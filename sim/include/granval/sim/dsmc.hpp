@@ -60,8 +60,8 @@ class DsmcStepper {
   std::int64_t collisions() const;  // binary collisions so far
   int cells() const;
   double dt() const;  // step of the last advance
-  // Particle storage: y, v_x, v_y, v_z and their sort buffers (8 doubles) + cell index.
-  static double bytes_per_particle();
+  // Particle storage: y, v_x, v_y, v_z, with the collision cells' spare slots.
+  double bytes_per_particle() const;
 
  private:
   std::unique_ptr<cases::Case> case_;

@@ -17,11 +17,33 @@ class LayerSampler {
   // n_mean: mean number density that `particles` simulated particles represent in the slab.
   LayerSampler(int d, double h, int layers, double n_mean, std::int64_t particles, double m = 1.0);
 
-  int layer_of(double y) const;    // clamped to [0, layers)
+  // Clamped to [0, layers). Inline and without floor (a libm call without SSE4.1): this is
+  // the hot path of every snapshot.
+  int layer_of(double y) const {
+    const double x = (y + 0.5 * h_) / dy_;
+    if (!(x >= 0.0)) return 0;
+    return x < static_cast<double>(layers_) ? static_cast<int>(x) : layers_ - 1;
+  }
   int layers() const { return layers_; }
 
   // One snapshot: call add() for every particle, then end_snapshot().
-  void add(double y, const Vec3& v);
+  void add(double y, const Vec3& v) {
+    const double v2 = norm2(v);
+    double* a = &slot(layer_of(y), kCount);
+    a[kCount] += 1.0;
+    a[kVx] += v.x;
+    a[kVy] += v.y;
+    a[kVz] += v.z;
+    a[kXX] += v.x * v.x;
+    a[kYY] += v.y * v.y;
+    a[kZZ] += v.z * v.z;
+    a[kXY] += v.x * v.y;
+    a[kXZ] += v.x * v.z;
+    a[kYZ] += v.y * v.z;
+    a[kV2X] += v2 * v.x;
+    a[kV2Y] += v2 * v.y;
+    a[kV2Z] += v2 * v.z;
+  }
   void end_snapshot() { ++snapshots_; }
 
   // A binary collision at height y (pair midpoint); counts for both partners. weight: how many
