@@ -10,6 +10,7 @@
 // chunks of 2 time units (re-binning at each chunk, as a run does at each boundary).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <ctime>
 
 #include "granval/sim/dsmc.hpp"
@@ -29,16 +30,21 @@ cases::Case elastic_couette() {
   return c;
 }
 
-void run(benchmark::State& state, const cases::Case& c) {
-  sim::DsmcStepper s(c, sim::testkit::quiet(1, state.range(0)));
+void run(benchmark::State& state, const cases::Case& c, int threads = 1) {
+  sim::RunOptions o = sim::testkit::quiet(1, state.range(0));
+  o.threads = threads;
+  sim::DsmcStepper s(c, o);
   s.advance(20.0, false);
   const auto m0 = s.moves(), c0 = s.collisions();
   const std::clock_t t0 = std::clock();
+  const auto w0 = std::chrono::steady_clock::now();
   for (auto _ : state) s.advance(2.0, true);
   const double cpu = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   const double moves = static_cast<double>(s.moves() - m0);
   const double coll = static_cast<double>(s.collisions() - c0);
-  state.counters["moves_per_cpu_s"] = moves / cpu;
+  state.counters["moves_per_cpu_s"] = moves / cpu;  // std::clock(): all threads
+  state.counters["moves_per_wall_s"] = moves / wall;
   state.counters["collisions_per_cpu_s"] = coll / cpu;
   state.counters["collisions_per_move"] = coll / moves;
   state.counters["bytes_per_particle"] = s.bytes_per_particle();
@@ -52,6 +58,11 @@ void BM_DsmcSystemA(benchmark::State& state) {
 void BM_DsmcElasticCouette(benchmark::State& state) {
   run(state, elastic_couette());
 }
+// One run on range(1) threads (RunOptions::threads): the speed-up is the ratio of
+// moves_per_wall_s at 2 and 1 threads, measured in one run on an otherwise idle machine.
+void BM_DsmcThreads(benchmark::State& state) {
+  run(state, state.range(2) ? kSystemA : elastic_couette(), static_cast<int>(state.range(1)));
+}
 
 }  // namespace
 
@@ -61,5 +72,12 @@ BENCHMARK(BM_DsmcElasticCouette)
     ->Arg(20000)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(5.0);
+
+BENCHMARK(BM_DsmcThreads)
+    ->ArgNames({"N", "threads", "systemA"})
+    ->ArgsProduct({{200000}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(5.0)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -59,7 +59,7 @@ class Driver {
   }
 
   LayerProfiles run() {
-    cpu0_ = cpu_seconds();
+    cpu0_ = cpu_seconds() + m_.helper_cpu_s();
     wall0_ = std::chrono::steady_clock::now();
     const bool resume = opt_.resume && !opt_.checkpoint_path.empty() &&
                         std::filesystem::exists(opt_.checkpoint_path);
@@ -119,7 +119,7 @@ class Driver {
   }
 
   void book_time() {
-    cpu_s_ = cpu_base_ + cpu_seconds() - cpu0_;
+    cpu_s_ = cpu_base_ + cpu_seconds() + m_.helper_cpu_s() - cpu0_;
     wall_s_ = wall_base_ + since(wall0_);
   }
 

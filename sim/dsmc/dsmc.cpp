@@ -14,8 +14,13 @@
 // ∫ dy/λ = h in λ̄ units). The run protocol is the shared driver's; this file is the physics.
 #include "granval/sim/dsmc.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -77,20 +82,130 @@ std::int64_t drift(double* __restrict y, const double* __restrict vy, std::int64
   return n;
 }
 
+// A particle that changed cell in a pass, on its way to cell `to`.
+struct Moved {
+  double y, vx, vy, vz;
+  int to;
+};
+
+// A collision's sampling (Engine::book): heights of the partners, momentum given by i to j,
+// energy carried, energy lost.
+struct Booked {
+  double yi, yj, px, py, pz, dE, loss;
+};
+
+// What one pass did in one cell, merged after the pass in cell order (Engine::each_cell).
+struct CellWork {
+  Rng rng;
+  WallTally lo, hi;
+  double diss = 0;
+  std::int64_t collisions = 0;
+  std::vector<Moved> moved;
+  std::vector<Booked> booked;
+};
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The threads of one run's passes: run(n, f) calls f(k, thread) for k = 0 … n − 1, split into
+// one contiguous range of k per thread, the calling thread taking the first; it returns when
+// all are done. Workers sleep between passes. With one thread it is a plain loop.
+class CellTeam {
+ public:
+  explicit CellTeam(int threads) : cpu_(static_cast<std::size_t>(std::max(threads, 1)), 0.0) {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
+  }
+  ~CellTeam() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  CellTeam(const CellTeam&) = delete;
+  CellTeam& operator=(const CellTeam&) = delete;
+
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  template <class F>
+  void run(int n, F&& f) {
+    const int T = threads();
+    if (T == 1) {
+      for (int k = 0; k < n; ++k) f(k, 0);
+      return;
+    }
+    auto job = [&](int t) {
+      for (int k = n * t / T, e = n * (t + 1) / T; k < e; ++k) f(k, t);
+    };
+    ctx_ = &job;  // lives until every worker is done with it (below)
+    fn_ = [](void* c, int t) { (*static_cast<decltype(job)*>(c))(t); };
+    {
+      std::lock_guard<std::mutex> l(m_);
+      ++generation_;
+      pending_ = T - 1;
+    }
+    wake_.notify_all();
+    job(0);
+    std::unique_lock<std::mutex> l(m_);
+    done_.wait(l, [this] { return pending_ == 0; });
+  }
+
+  // CPU time the workers (not the calling thread) have used so far.
+  double worker_cpu_s() const {
+    std::lock_guard<std::mutex> l(m_);
+    double s = 0;
+    for (std::size_t t = 1; t < cpu_.size(); ++t) s += cpu_[t];
+    return s;
+  }
+
+ private:
+  void work(int t) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> l(m_);
+        wake_.wait(l, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      fn_(ctx_, t);
+      std::lock_guard<std::mutex> l(m_);
+      cpu_[t] = thread_cpu_s();
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  mutable std::mutex m_;
+  std::condition_variable wake_, done_;
+  void (*fn_)(void*, int) = nullptr;  // the current pass: fn_(ctx_, thread)
+  void* ctx_ = nullptr;
+  std::uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+  std::vector<double> cpu_;
+  std::vector<std::thread> workers_;
+};
+
 }  // namespace
 
 // The DSMC method of the run driver; also the engine behind DsmcStepper.
 class Engine final : public RunMethod {
  public:
   // c: the case with RunOptions::N applied (with_particles).
-  Engine(const cases::Case& c, std::uint64_t seed)
+  Engine(const cases::Case& c, std::uint64_t seed, int threads)
       : c_(c),
         seed_(seed),
         g_(make_geometry(c.physics, 1.0)),
         d_(c.physics.d),
         N_(c.dsmc.N),
         layers_(c.sampling.layers),
-        setup_(method_setup("dsmc", c, g_.sigma, N_)) {
+        setup_(method_setup("dsmc", c, g_.sigma, N_)),
+        team_(threads),
+        scratch_(static_cast<std::size_t>(team_.threads())) {
     // σ = 1, λ̄ = 1 fix n̄ (geometry.hpp); the simulated column has cross-section A such that
     // N particles represent n̄ h per unit area: A = N/(n̄ h) (each particle is one molecule).
     A_ = static_cast<double>(N_) / (g_.n_mean * g_.h);
@@ -107,6 +222,7 @@ class Engine final : public RunMethod {
                    static_cast<long long>(N_), kMinPerCell, M_, M, c.dsmc.cells_per_mfp);
       M_ = M;
     }
+    work_.resize(static_cast<std::size_t>(M_));
     const std::size_t LB = static_cast<std::size_t>(c.sampling.blocks) * layers_;
     diag_.dissipation.assign(LB, 0.0);
     diag_.V4.assign(LB, 0.0);
@@ -222,6 +338,8 @@ class Engine final : public RunMethod {
            " dt_per_tcoll=" + format_g(c_.dsmc.dt_per_tcoll);
   }
 
+  double helper_cpu_s() const override { return team_.worker_cpu_s(); }
+
   void fill_meta(RunMeta& m) const override {
     m.cost.collisions = collisions_;
     m.cost.particle_moves = moves_;
@@ -256,11 +374,14 @@ class Engine final : public RunMethod {
   // Storage per particle: y, v_x, v_y, v_z in slots with the cells' spare room, the pack's
   // buffers (idle between packs) and the scratch lists; a step touches only the first.
   double bytes_per_particle() const {
-    const double bytes =
-        sizeof(double) * static_cast<double>(4 * (y_.capacity() + by_.capacity())) +
-        sizeof(std::int32_t) * static_cast<double>(pack_cell_.capacity()) +
-        sizeof(Moved) * static_cast<double>(moved_.capacity()) +
-        sizeof(std::int64_t) * static_cast<double>(out_.capacity() + arrivals_.capacity());
+    double bytes = sizeof(double) * static_cast<double>(4 * (y_.capacity() + by_.capacity())) +
+                   sizeof(std::int32_t) * static_cast<double>(pack_cell_.capacity()) +
+                   sizeof(std::int64_t) * static_cast<double>(arrivals_.capacity());
+    for (const CellWork& w : work_)
+      bytes += sizeof(Moved) * static_cast<double>(w.moved.capacity()) +
+               sizeof(Booked) * static_cast<double>(w.booked.capacity());
+    for (const auto& v : scratch_)
+      bytes += sizeof(std::int64_t) * static_cast<double>(v.capacity());
     return bytes / static_cast<double>(N_);
   }
   double dt() const { return dt_; }
@@ -445,18 +566,18 @@ class Engine final : public RunMethod {
 
   // Re-emission of a particle that left [y_lo, y_hi] during the step: the wall kernel acts at
   // the crossing time and the particle flies on for the rest of the step (SPEC §1).
-  double wall_flight(std::int64_t i, double tau) {
+  double wall_flight(std::int64_t i, double tau, CellWork& w) {
     double yy = y_[i], rem = tau;
     Vec3 v{vx_[i], vy_[i], vz_[i]};
     for (;;) {
       const double yn = yy + v.y * rem;
       if (yn < g_.y_lo) {
         rem = std::max(0.0, rem - (g_.y_lo - yy) / v.y);
-        v = wlo_.reflect(v, rng_, tally_lo_);
+        v = wlo_.reflect(v, w.rng, w.lo);
         yy = g_.y_lo;
       } else if (yn > g_.y_hi) {
         rem = std::max(0.0, rem - (g_.y_hi - yy) / v.y);
-        v = whi_.reflect(v, rng_, tally_hi_);
+        v = whi_.reflect(v, w.rng, w.hi);
         yy = g_.y_hi;
       } else {
         yy = yn;
@@ -469,28 +590,29 @@ class Engine final : public RunMethod {
 
   // Free flight for tau of the particles of cell k (walls or periodic wrap). The common case,
   // a particle that stays within its cell, is one multiply-add and two compares; the others
-  // (listed in out_) take the wall kernel or the wrap, and with kRelocate those now in another
-  // cell are moved to moved_ and their slots refilled from the end of the cell.
+  // (listed in scratch) take the wall kernel or the wrap, and with kRelocate those now in
+  // another cell are moved to w.moved and their slots refilled from the end of the cell.
   // Raw pointers and local copies in the hot loop: stores through double pointers could
   // otherwise alias members and force reloads every iteration.
   template <bool kRelocate>
-  void move_cell(int k, double tau) {
+  void move_cell(int k, double tau, CellWork& w, std::vector<std::int64_t>& scratch) {
     const std::int64_t s = base_[k], e = s + n_[k];
     const double lo = edges_[k], hi = edges_[k + 1];
-    std::int64_t* out = out_.data();
+    scratch.resize(static_cast<std::size_t>(std::max<std::int64_t>(n_[k], 1)));
+    std::int64_t* out = scratch.data();
     const std::int64_t nout = drift(y_.data(), vy_.data(), s, e, tau, lo, hi, out);
     if (nout == 0) return;
     const double ylo = g_.y_lo, yhi = g_.y_hi, h = g_.h;
     // Lees–Edwards (walls = false, ΔU ≠ 0): the periodic images above move at U+ − U− relative
     // to the box, so a particle crossing the top re-enters at the bottom that much slower.
     const double shear_jump = g_.U_hi - g_.U_lo;
-    std::int64_t left = 0;  // of out_[0 … left), those that changed cell (ascending slots)
+    std::int64_t left = 0;  // of out[0 … left), those that changed cell (ascending slots)
     for (std::int64_t o = 0; o < nout; ++o) {
       const std::int64_t i = out[o];
       double yy = y_[i] + vy_[i] * tau;
       if (yy < ylo || yy > yhi) {
         if (g_.walls) {
-          yy = wall_flight(i, tau);
+          yy = wall_flight(i, tau, w);
         } else {
           const double wraps = std::floor((yy - ylo) / h);
           yy -= h * wraps;
@@ -502,7 +624,7 @@ class Engine final : public RunMethod {
       if constexpr (kRelocate) {
         const int to = cell_of(yy);
         if (to != k) {
-          moved_.push_back({y_[i], vx_[i], vy_[i], vz_[i], to});
+          w.moved.push_back({y_[i], vx_[i], vy_[i], vz_[i], to});
           out[left++] = i;
         }
       }
@@ -517,33 +639,29 @@ class Engine final : public RunMethod {
     n_[k] -= left;
   }
 
-  std::int64_t max_cell_count() const {
-    std::int64_t m = 0;
-    for (int k = 0; k < M_; ++k) m = std::max(m, n_[k]);
-    return m;
-  }
-
   // Appends the particles that changed cell to their new cells, in the order they left; if a
   // cell has no room for its arrivals, re-packs everything (same cells) with fresh room.
   void settle_moved() {
     bool fits = true;
     for (int k = 0; k < M_; ++k) arrivals_[k] = 0;
-    for (const Moved& m : moved_) ++arrivals_[m.to];
+    for (const CellWork& w : work_)
+      for (const Moved& m : w.moved) ++arrivals_[m.to];
     for (int k = 0; k < M_ && fits; ++k) fits = n_[k] + arrivals_[k] <= base_[k + 1] - base_[k];
     if (fits) {
-      for (const Moved& m : moved_) {
-        const std::int64_t p = base_[m.to] + n_[m.to]++;
-        y_[p] = m.y, vx_[p] = m.vx, vy_[p] = m.vy, vz_[p] = m.vz;
-      }
+      for (const CellWork& w : work_)
+        for (const Moved& m : w.moved) {
+          const std::int64_t p = base_[m.to] + n_[m.to]++;
+          y_[p] = m.y, vx_[p] = m.vx, vy_[p] = m.vy, vz_[p] = m.vz;
+        }
     } else {
       unpack();
-      for (const Moved& m : moved_) {
-        y_.push_back(m.y), vx_.push_back(m.vx), vy_.push_back(m.vy), vz_.push_back(m.vz);
-      }
+      for (const CellWork& w : work_)
+        for (const Moved& m : w.moved)
+          y_.push_back(m.y), vx_.push_back(m.vx), vy_.push_back(m.vy), vz_.push_back(m.vz);
       pack();
       ++repacks_;
     }
-    moved_.clear();
+    for (CellWork& w : work_) w.moved.clear();
   }
 
   // One step: the free flight (with a snapshot at mid-flight when sampling), then the
@@ -553,34 +671,76 @@ class Engine final : public RunMethod {
   // because a cell's collisions involve only its own particles, and those that changed cell
   // join their new cell only after every cell has flown.
   void step(bool snap, bool collide_first) {
-    out_.resize(static_cast<std::size_t>(max_cell_count()));
-    for (int k = 0; k < M_; ++k) {
-      if (collide_first) collide_cell(k);
+    const double tau = snap ? 0.5 * dt_ : dt_;
+    each_cell(Pass::fly, [&](int k, CellWork& w, std::vector<std::int64_t>& scratch) {
+      if (collide_first) collide_cell(k, w);
       if (snap)
-        move_cell<false>(k, 0.5 * dt_);
+        move_cell<false>(k, tau, w, scratch);
       else
-        move_cell<true>(k, dt_);
-    }
+        move_cell<true>(k, tau, w, scratch);
+    });
     if (snap) {
       snapshot();
-      for (int k = 0; k < M_; ++k) move_cell<true>(k, 0.5 * dt_);
+      each_cell(Pass::fly_on, [&](int k, CellWork& w, std::vector<std::int64_t>& scratch) {
+        move_cell<true>(k, tau, w, scratch);
+      });
     }
     settle_moved();
     moves_ += N_;
   }
   void finish_step() {
-    for (int k = 0; k < M_; ++k) collide_cell(k);
+    each_cell(Pass::collide,
+              [&](int k, CellWork& w, std::vector<std::int64_t>&) { collide_cell(k, w); });
+  }
+
+  // The passes of a step and their random streams: each cell draws from its own stream, seeded
+  // by (run seed, step, cell, pass), so a pass gives the same result on any number of threads
+  // and in any order of the cells. What a pass adds up (wall tallies, dissipation, collision
+  // counts, the collisions' sampling) is kept per cell and merged in cell order afterwards.
+  enum class Pass : std::uint64_t { fly = 1, fly_on = 2, collide = 3 };
+  template <class F>
+  void each_cell(Pass pass, F&& f) {
+    const std::uint64_t step = static_cast<std::uint64_t>(moves_ / N_);
+    team_.run(M_, [&](int k, int thread) {
+      CellWork& w = work_[k];
+      w.rng.reseed(stream_seed(seed_, step, static_cast<std::uint64_t>(k), pass));
+      f(k, w, scratch_[thread]);
+    });
+    for (CellWork& w : work_) {
+      tally_lo_ += w.lo, tally_hi_ += w.hi;
+      diss_total_ += w.diss;
+      collisions_ += w.collisions;
+      w.lo = {}, w.hi = {}, w.diss = 0, w.collisions = 0;
+      if (smp_) {
+        for (const Booked& b : w.booked) book(b);
+      }
+      w.booked.clear();
+    }
+  }
+
+  static std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t step, std::uint64_t cell,
+                                   Pass pass) {
+    // splitmix64's finaliser over the packed key; reseed() expands it through splitmix64.
+    auto mix = [](std::uint64_t z) {
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+      return z ^ (z >> 31);
+    };
+    std::uint64_t z = mix(seed + 0x9e3779b97f4a7c15ULL);
+    z = mix(z ^ step);
+    z = mix(z ^ (cell << 8 | static_cast<std::uint64_t>(pass)));
+    return z;
   }
 
   // Bird's NTC in one cell: candidates ½ n_c (n_c − 1) σ_T g_max dt / V_c (stochastically
   // rounded), each accepted with probability |g|/g_max.
-  void collide_cell(int k) {
+  void collide_cell(int k, CellWork& w) {
     const std::int64_t s = base_[k], nc = n_[k];
     if (nc < 2) return;
     const double Vc = A_ * width_[k];
     const double expect = 0.5 * static_cast<double>(nc) * static_cast<double>(nc - 1) * sigma_t_ *
                           gmax_[k] * dt_ / Vc;
-    const auto ncand = static_cast<std::int64_t>(expect + rng_.uniform());
+    const auto ncand = static_cast<std::int64_t>(expect + w.rng.uniform());
     const double alpha = g_.alpha;
     // Candidates in batches: the pairs of a batch are drawn first and their velocities
     // prefetched, so that the cache misses of a batch overlap instead of queuing one by one.
@@ -589,26 +749,26 @@ class Engine final : public RunMethod {
     for (std::int64_t c0 = 0; c0 < ncand; c0 += kBatch) {
       const int nb = static_cast<int>(std::min<std::int64_t>(kBatch, ncand - c0));
       for (int b = 0; b < nb; ++b) {
-        const std::int64_t ir = static_cast<std::int64_t>(rng_.below(nc));
-        std::int64_t jr = static_cast<std::int64_t>(rng_.below(nc - 1));
+        const std::int64_t ir = static_cast<std::int64_t>(w.rng.below(nc));
+        std::int64_t jr = static_cast<std::int64_t>(w.rng.below(nc - 1));
         if (jr >= ir) ++jr;
         pi[b] = s + ir, pj[b] = s + jr;
         for (const std::int64_t q : {pi[b], pj[b]}) {
           __builtin_prefetch(&vx_[q]), __builtin_prefetch(&vy_[q]), __builtin_prefetch(&vz_[q]);
         }
       }
-      for (int b = 0; b < nb; ++b) collide_pair(k, pi[b], pj[b], alpha);
+      for (int b = 0; b < nb; ++b) collide_pair(k, pi[b], pj[b], alpha, w);
     }
   }
 
   // One NTC candidate pair of cell k: accepted with probability |g|/g_max (g_max ratchets up
   // when exceeded), then the collision. The test compares squares: a rejected pair (most of
   // them) costs no square root.
-  void collide_pair(int k, std::int64_t i, std::int64_t j, double alpha) {
+  void collide_pair(int k, std::int64_t i, std::int64_t j, double alpha, CellWork& w) {
     const double gx = vx_[i] - vx_[j], gy = vy_[i] - vy_[j], gz = vz_[i] - vz_[j];
     const double g2 = gx * gx + gy * gy + gz * gz;
     if (g2 > gmax_[k] * gmax_[k]) gmax_[k] = std::sqrt(g2);
-    const double ug = rng_.uniform() * gmax_[k];
+    const double ug = w.rng.uniform() * gmax_[k];
     if (ug * ug >= g2) return;
     {
       const double g = std::sqrt(g2);
@@ -617,14 +777,14 @@ class Engine final : public RunMethod {
       const double gxn = gx / g, gyn = gy / g, gzn = gz / g;
       if (d_ == 3) {
         // cos θ = sqrt(U), azimuth uniform; orthonormal basis ⊥ ĝ (Duff et al. 2017).
-        const double u = rng_.uniform();
+        const double u = w.rng.uniform();
         cth = std::sqrt(u);
         const double sth = std::sqrt(1.0 - u);
         // Uniform azimuth without sin/cos: a uniform point in the unit disk, angle doubled.
         double a1, a2, r2;
         do {
-          a1 = 2.0 * rng_.uniform() - 1.0;
-          a2 = 2.0 * rng_.uniform() - 1.0;
+          a1 = 2.0 * w.rng.uniform() - 1.0;
+          a2 = 2.0 * w.rng.uniform() - 1.0;
           r2 = a1 * a1 + a2 * a2;
         } while (r2 > 1.0 || r2 == 0.0);
         const double cp = (a1 * a1 - a2 * a2) / r2, sp = 2.0 * a1 * a2 / r2;
@@ -637,7 +797,7 @@ class Engine final : public RunMethod {
         sz = cth * gzn + sth * (cp * e1z + sp * e2z);
       } else {
         // sin θ = 2U − 1 (uniform impact parameter), σ̂ = cos θ ĝ + sin θ ĝ⊥.
-        const double sth = 2.0 * rng_.uniform() - 1.0;
+        const double sth = 2.0 * w.rng.uniform() - 1.0;
         cth = std::sqrt(1.0 - sth * sth);
         sx = cth * gxn - sth * gyn;
         sy = cth * gyn + sth * gxn;
@@ -648,28 +808,14 @@ class Engine final : public RunMethod {
       const double f = 0.5 * (1.0 + alpha) * sg;
       vx_[i] -= f * sx, vy_[i] -= f * sy, vz_[i] -= f * sz;
       vx_[j] += f * sx, vy_[j] += f * sy, vz_[j] += f * sz;
-      ++collisions_;
+      ++w.collisions;
       // Energy lost: (m/4)(1 − α²)(σ̂·g)² (m = 1).
       const double loss = 0.25 * (1.0 - alpha * alpha) * sg * sg;
-      diss_total_ += loss;
+      w.diss += loss;
       if (smp_) {
-        // Booked at the partners' own heights (i and j are exchangeable random picks, so the
-        // collision is counted at y_i; the loss is split between y_i and y_j): booking at the
-        // pair midpoint would pile collisions up at cell centres, visible as ±10% ripples
-        // when cells are wider than layers (hot side).
-        smp_->add_collision(y_[i]);
-        if (diag_on_) {
-          diss_layer_[smp_->layer_of(y_[i])] += 0.5 * loss;
-          diss_layer_[smp_->layer_of(y_[j])] += 0.5 * loss;
-        }
-        // Collisional transfer between the partners' heights (cells have a finite width):
-        // i gives j the momentum f σ̂ and the energy ΔE_j + loss/2, so that with the loss split
-        // as above each particle's energy change is booked where it is; the sampled P_ij and
-        // q_i include this transfer, as for MD.
         // ΔE_j = ½(v_j'² − v_j²) = f σ̂·v_j' − f²/2, v_j' = v_j + f σ̂ already stored.
         const double dEj = f * (sx * vx_[j] + sy * vy_[j] + sz * vz_[j]) - 0.5 * f * f;
-        smp_->add_collisional(y_[i], {0.0, y_[j] - y_[i], 0.0}, {f * sx, f * sy, f * sz},
-                              dEj + 0.5 * loss);
+        w.booked.push_back({y_[i], y_[j], f * sx, f * sy, f * sz, dEj + 0.5 * loss, loss});
       }
     }
   }
@@ -678,6 +824,24 @@ class Engine final : public RunMethod {
   // then moves dt/2): the momentum flux through a plane during a flight is the density of the
   // flying particles, so sampling at the step boundary (after collisions) biases P_xy by
   // −(dt/2) ∂_y⟨n v_x v_y²⟩ ≈ −(dt/2) P_yy ∂_y u_x (6% at dt = 0.2 τ_min in system A; measured).
+  // A collision's sampling, booked after its pass in cell order (Booked). It is booked at the
+  // partners' own heights (i and j are exchangeable random picks, so the collision is counted at
+  // y_i; the loss is split between y_i and y_j): booking at the pair midpoint would pile
+  // collisions up at cell centres, visible as ±10% ripples when cells are wider than layers
+  // (hot side).
+  // Collisional transfer between the partners' heights (cells have a finite width): i gives j
+  // the momentum f σ̂ and the energy ΔE_j + loss/2, so that with the loss split as above each
+  // particle's energy change is booked where it is; the sampled P_ij and q_i include this
+  // transfer, as for MD.
+  void book(const Booked& b) {
+    smp_->add_collision(b.yi);
+    if (diag_on_) {
+      diss_layer_[smp_->layer_of(b.yi)] += 0.5 * b.loss;
+      diss_layer_[smp_->layer_of(b.yj)] += 0.5 * b.loss;
+    }
+    smp_->add_collisional(b.yi, {0.0, b.yj - b.yi, 0.0}, {b.px, b.py, b.pz}, b.dE);
+  }
+
   void snapshot() {
     for (int k = 0; k < M_; ++k) {
       for (std::int64_t i = base_[k], e = base_[k] + n_[k]; i < e; ++i) {
@@ -743,14 +907,11 @@ class Engine final : public RunMethod {
   std::vector<std::int32_t> pack_cell_;       // the pack's cell of each particle
   bool packed_ = false;
   std::vector<std::int64_t> base_, n_;
-  struct Moved {
-    double y, vx, vy, vz;
-    int to;
-  };
-  std::vector<Moved> moved_;            // changed cell in this step's move, in order
-  std::vector<std::int64_t> out_;       // scratch: slots that left their cell's bounds
-  std::vector<std::int64_t> arrivals_;  // scratch: per cell, particles in moved_
-  std::int64_t repacks_ = 0;            // re-packs for want of room (not at re-binning)
+  std::vector<CellWork> work_;                      // per cell: one pass's results
+  CellTeam team_;                                   // the threads of the passes
+  std::vector<std::vector<std::int64_t>> scratch_;  // per thread: slots that left their cell
+  std::vector<std::int64_t> arrivals_;              // scratch: per cell, particles moved in
+  std::int64_t repacks_ = 0;                        // re-packs for want of room (not at re-binning)
   // collision cells
   int M_ = 1;
   std::vector<double> edges_, width_, gmax_;
@@ -778,7 +939,7 @@ class Engine final : public RunMethod {
 
 LayerProfiles DsmcSimulator::run(const cases::Case& c, const RunOptions& opt) {
   const cases::Case k = with_particles(c, opt, &cases::Case::dsmc);
-  detail::Engine e(k, opt.seed);
+  detail::Engine e(k, opt.seed, opt.threads);
   const MethodSetup& s = e.setup();
   LayerProfiles p = run_driver(k, opt, s, e);
   diag_ = e.diagnostics();
@@ -787,7 +948,7 @@ LayerProfiles DsmcSimulator::run(const cases::Case& c, const RunOptions& opt) {
 
 DsmcStepper::DsmcStepper(const cases::Case& c, const RunOptions& opt)
     : case_(std::make_unique<cases::Case>(with_particles(c, opt, &cases::Case::dsmc))) {
-  e_ = std::make_unique<detail::Engine>(*case_, opt.seed);
+  e_ = std::make_unique<detail::Engine>(*case_, opt.seed, opt.threads);
   e_->start_fresh();
 }
 DsmcStepper::~DsmcStepper() = default;

@@ -43,6 +43,28 @@ TEST(DsmcRepro, SameSeedSameHdf5Datasets) {
             read_profiles(f1).data[static_cast<int>(Field::T)]);
 }
 
+// One run on 1, 2 and 3 threads → identical profiles and wall fluxes (per-cell random streams,
+// per-cell sums merged in cell order); also with a thread count above the number of cells, and
+// with a snapshot in every step (the pass after the snapshot) and the Lees–Edwards wrap.
+TEST(DsmcRepro, ResultsDoNotDependOnTheThreadCount) {
+  auto c = small_sheared(3);
+  c.sampling.blocks = 3;
+  DsmcSimulator s;
+  const LayerProfiles one = s.run(c, quiet(7, 3000));
+  for (int threads : {2, 3}) {
+    RunOptions o = quiet(7, 3000);
+    o.threads = threads;
+    expect_identical(one, s.run(c, o));
+  }
+  auto usf = make_case("usf", {.alpha = 0.9, .T_ratio = 1.0, .dU = 3.24, .h = 10.0, .walls = false},
+                       {.layers = 10, .blocks = 2, .warmup_min = 5.0, .block_time = 2.0});
+  usf.sampling.sample_interval = 2e-4;  // the least allowed: a snapshot every step
+  const LayerProfiles usf1 = s.run(usf, quiet(7, 400));
+  RunOptions o = quiet(7, 400);
+  o.threads = 64;  // more threads than cells: some get none
+  expect_identical(usf1, s.run(usf, o));
+}
+
 // Stop after 2 of 6 blocks (checkpoint written), resume → identical to the uninterrupted run.
 TEST(DsmcRepro, ResumeEqualsUninterruptedRun) {
   const auto c = small_sheared(3);
@@ -136,8 +158,9 @@ TEST(DsmcRepro, ParticleOverrideIsRangeCheckedByTheLoader) {
     s.run(c, quiet(1, 3000));
     FAIL() << "no throw";
   } catch (const granval::cases::CaseError& e) {
-    EXPECT_NE(std::string(e.what()).find("dsmc.dt_per_tcoll = 2, expected 0.001 <= dt_per_tcoll <= 1"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("dsmc.dt_per_tcoll = 2, expected 0.001 <= dt_per_tcoll <= 1"),
+        std::string::npos)
         << e.what();
   }
   c = small_sheared(3);

@@ -34,6 +34,7 @@ struct RunArgs {
   double max_cpu = 0;
   double checkpoint_every = -1;  // wall seconds between checkpoints (-1: the case's)
   int max_blocks = 1024;
+  int threads = 1;
   bool json = false, resume = false, quiet = false;
 };
 
@@ -64,6 +65,10 @@ int run_case(const RunArgs& a) {
     throw UsageError(fmt::format("granval run: {}: no such file", a.case_path));
   if (a.resume && a.checkpoint.empty())
     throw UsageError("granval run: --resume needs --checkpoint FILE");
+  if (a.threads > 1 && a.method != "dsmc")
+    throw UsageError(fmt::format("granval run: --threads {}: only dsmc runs one case on several "
+                                 "threads ({} runs on one)",
+                                 a.threads, a.method));
   if (a.N && *a.N <= 0) throw UsageError(fmt::format("granval run: --N = {}, expected > 0", *a.N));
   std::unique_ptr<sim::Simulator> simulator;
   try {
@@ -127,6 +132,7 @@ int run_case(const RunArgs& a) {
   opt.resume = a.resume;
   opt.progress = !a.quiet;
   opt.max_cpu_s = a.max_cpu;
+  opt.threads = a.threads;
   if (!targets.empty()) {
     opt.check = validation::needs_check(validation::target_needs(targets), a.max_blocks, false);
     opt.max_blocks = a.max_blocks;
@@ -196,6 +202,11 @@ Command add_run(CLI::App& app) {
                   "CPU budget in seconds (0: the case's sampling.max_cpu, 4 h unless set): sampling "
                   "ends with the blocks it has");
   sub->add_option("--max-blocks", args->max_blocks, "with --target: at most this many blocks")
+      ->capture_default_str();
+  sub->add_option("--threads", args->threads,
+                  "threads of this run (DSMC; results do not depend on it; several runs: use "
+                  "validate -j)")
+      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   return {sub, [args]() { return run_case(*args); }};
 }

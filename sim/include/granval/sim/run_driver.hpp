@@ -90,6 +90,9 @@ class RunMethod {
   // The method's RunMeta additions: version suffix, steady-state suffix (appended to the
   // driver's text), cost.collisions, cost.particle_moves, cost.bytes_per_particle.
   virtual void fill_meta(RunMeta& m) const = 0;
+  // CPU time of the method's own helper threads since it was made (the driver charges the run
+  // with its thread's CPU time plus this).
+  virtual double helper_cpu_s() const { return 0.0; }
 };
 
 // Runs the protocol of sim/README.md for case c (already carrying RunOptions::N, see

@@ -27,6 +27,9 @@ struct RunOptions {
   double checkpoint_every_s = 0.0;
   bool resume = false;   // continue from checkpoint_path if it exists
   bool progress = true;  // progress lines on stderr
+  // Threads of this one run (DSMC; the other methods run on one). The results do not depend on
+  // it (sim/dsmc/README.md); several runs are better spread over cores by `validate -j`.
+  int threads = 1;
   // Testing hook: stop (as if killed) after this many blocks, leaving the checkpoint.
   std::optional<int> stop_after_blocks;
 

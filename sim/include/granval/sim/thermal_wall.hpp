@@ -16,6 +16,13 @@ struct WallTally {
   std::int64_t hits = 0;
   Vec3 momentum_in;          // Σ m (v_out − v_in): momentum given to the gas
   double energy_in = 0.0;    // Σ (m/2)(v_out² − v_in²): energy given to the gas
+
+  WallTally& operator+=(const WallTally& o) {
+    hits += o.hits;
+    momentum_in += o.momentum_in;
+    energy_in += o.energy_in;
+    return *this;
+  }
 };
 
 struct ThermalWall {
