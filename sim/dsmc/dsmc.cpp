@@ -46,10 +46,12 @@ constexpr int kHistPerCell = 64;      // fine density histogram bins per cell (r
 constexpr int kLutPerCell = 8;        // cell lookup table: bins per cell, at least
 constexpr int kLutMaxBins = 1 << 22;  // … and bins in all, at most
 // Room in each cell beyond its particles when the cells are packed: the counts drift between
-// re-binnings (≈ sqrt(arrivals) per step, and by the evolving profile in a warm-up); a cell that
-// runs out of room triggers a re-pack (rare: counted in repacks_).
-constexpr double kSlack = 0.25;
-constexpr std::int64_t kSlackMin = 16;
+// re-binnings (a random walk of ≈ sqrt(arrivals) per step, and the evolving profile of a
+// warm-up); a cell that runs out of room triggers a re-pack (DsmcDiagnostics::repacks). System A
+// at N = 10⁴ (222 per cell, blocks of 25): 919 re-packs in 12272 steps with 25% and at least 16,
+// 2 with 50% and at least 32.
+constexpr double kSlack = 0.5;
+constexpr std::int64_t kSlackMin = 32;
 
 // y[i] += vy[i] tau for i in [s, e) where the result stays in [lo, hi); the others keep their
 // y and are listed in out (ascending); returns their count. Branch-free: ~6% of the particles
@@ -350,6 +352,8 @@ class Engine final : public RunMethod {
     diag_.cells = M_;
     diag_.dt = dt_;
     diag_.min_particles_per_cell = static_cast<double>(N_) / M_;
+    diag_.repacks = repacks_;
+    diag_.steps = moves_ / N_;
     return diag_;
   }
 
@@ -461,12 +465,8 @@ class Engine final : public RunMethod {
           base_[k] + cnt[k] + std::max(kSlackMin, static_cast<std::int64_t>(kSlack * cnt[k]));
     n_.assign(M_, 0);
     arrivals_.assign(M_, 0);
-    // Into the buffers of the last pack (kept: fresh pages cost more than the sort).
     const auto cap = static_cast<std::size_t>(base_[M_]);
-    for (auto* v : {&by_, &bvx_, &bvy_, &bvz_}) {
-      if (v->capacity() < cap) std::vector<double>().swap(*v), v->reserve(cap);  // not 2×
-      v->resize(cap);
-    }
+    for (auto* v : {&by_, &bvx_, &bvy_, &bvz_}) v->resize(cap);
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t p = base_[cell[i]] + n_[cell[i]]++;
       by_[p] = y_[i], bvx_[p] = vx_[i], bvy_[p] = vy_[i], bvz_[p] = vz_[i];
@@ -475,6 +475,8 @@ class Engine final : public RunMethod {
       for (std::int64_t p = base_[k] + n_[k]; p < base_[k + 1]; ++p)
         by_[p] = bvx_[p] = bvy_[p] = bvz_[p] = 0.0;
     y_.swap(by_), vx_.swap(bvx_), vy_.swap(bvy_), vz_.swap(bvz_);
+    for (auto* v : {&by_, &bvx_, &bvy_, &bvz_}) std::vector<double>().swap(*v);
+    std::vector<std::int32_t>().swap(pack_cell_);
     packed_ = true;
   }
 
@@ -903,8 +905,8 @@ class Engine final : public RunMethod {
   // of base_[k] … base_[k + 1] − 1; otherwise (after a fresh start or a load, until the
   // re-binning) slots 0 … N − 1.
   std::vector<double> y_, vx_, vy_, vz_;
-  std::vector<double> by_, bvx_, bvy_, bvz_;  // the pack's output, kept between packs
-  std::vector<std::int32_t> pack_cell_;       // the pack's cell of each particle
+  std::vector<double> by_, bvx_, bvy_, bvz_;  // the pack's output (empty between packs)
+  std::vector<std::int32_t> pack_cell_;       // the pack's cell of each particle (idem)
   bool packed_ = false;
   std::vector<std::int64_t> base_, n_;
   std::vector<CellWork> work_;                      // per cell: one pass's results

@@ -23,6 +23,8 @@ struct DsmcDiagnostics {
   int cells = 0;                       // collision cells
   double dt = 0;                       // time step of the last segment
   double min_particles_per_cell = 0;   // N / cells
+  std::int64_t repacks = 0;            // full re-sorts because a cell ran out of room
+  std::int64_t steps = 0;              // time steps so far
 };
 
 class DsmcSimulator final : public Simulator {
