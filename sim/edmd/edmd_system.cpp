@@ -142,7 +142,9 @@ void EdmdSystem::init_grid(std::size_t N, const std::vector<Vec3>* v, const int*
   stride_[0] = nc_[1] * nc_[2];
   stride_[1] = nc_[2];
   stride_[2] = 1;
-  head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
+  // One more list than cells: the last stays empty and stands in for a missing neighbour.
+  empty_cell_ = nc_[0] * nc_[1] * nc_[2];
+  head_.assign(static_cast<std::size_t>(empty_cell_) + 1, -1);
   init_neighbours();
   p_.resize(N);
   cold_.resize(N);
@@ -403,16 +405,38 @@ void EdmdSystem::scan_full(int i) {
   const AxisNeighbours& nx = nbr_[0][c[0]];
   const AxisNeighbours& ny = nbr_[1][c[1]];
   const AxisNeighbours& nz = nbr_[2][c[2]];
+  // Gather the non-empty cells first, then test their particles: whether a cell is empty is
+  // a coin toss at the occupancies used (70% empty at 0.35), and a mispredicted branch per
+  // cell cost more than the gathering (callgrind --branch-sim, EDMD_NOTES.md).
+  int first[27];
+  std::uint8_t slot[27];  // a | b << 2 | e << 4: which neighbour, for the image shift
+  int n = 0;
+  const auto test_gathered = [&] {
+    for (int k = 0; k < n; ++k) {
+      const Vec3 s{nx.shift[slot[k] & 3], ny.shift[(slot[k] >> 2) & 3], nz.shift[slot[k] >> 4]};
+      for (int j = first[k]; j >= 0; j = p_[j].next) {
+        if (j == i) continue;
+        const double t = pair_time(ri, vi, j, s);
+        if (t < best.t) best = {t, j, p_[j].count};
+      }
+    }
+    n = 0;
+  };
   for (int b = 0; b < 3; ++b) {
     if (ny.shift[b] != 0.0 && lees_edwards()) {  // across the seam: the sliding images
+      test_gathered();                           // (keeps the order of the tests)
       scan_seam(i, ny.shift[b] > 0.0 ? 1 : -1, ny.idx[b] / stride_[1], ri, vi, best);
       continue;
     }
     for (int a = 0; a < 3; ++a)
-      for (int e = 0; e < 3; ++e)
-        scan_cell(i, nx.idx[a] + ny.idx[b] + nz.idx[e], ri, vi,
-                  Vec3{nx.shift[a], ny.shift[b], nz.shift[e]}, best);
+      for (int e = 0; e < 3; ++e) {
+        const int h = head_[live_cell(nx.idx[a] + ny.idx[b] + nz.idx[e])];
+        first[n] = h;
+        slot[n] = static_cast<std::uint8_t>(a | b << 2 | e << 4);
+        n += h >= 0;
+      }
   }
+  test_gathered();
   s_[i].cand = best;
 }
 
@@ -459,29 +483,38 @@ void EdmdSystem::on_shift() {
           predict_full(j);
 }
 
-template <int axis>
-void EdmdSystem::scan_layer(int i, int base, double shift) {
-  // The 3×3 layer of cells at cell-index offset `base` along `axis`, across the other axes.
-  constexpr int u = axis == 0 ? 1 : 0, w = axis == 2 ? 1 : 2;
+void EdmdSystem::scan_layer(int i, int axis, int base, double shift) {
+  // The 3×3 layer of cells at cell-index offset `base` along `axis`, across the other axes
+  // u < w; non-empty cells gathered first, as in scan_full. The axis is a run-time argument:
+  // the axis of the next crossing is random, and a branch on it was mispredicted often.
+  const int u = static_cast<int>(axis == 0), w = 2 - static_cast<int>(axis == 2);
   const int* c = cold_[i].c;
   const AxisNeighbours& nu = nbr_[u][c[u]];
   const AxisNeighbours& nw = nbr_[w][c[w]];
+  int first[9];
+  std::uint8_t slot[9];  // a | b << 2
+  int n = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      const int h = head_[live_cell(base + nu.idx[a] + nw.idx[b])];
+      first[n] = h;
+      slot[n] = static_cast<std::uint8_t>(a | b << 2);
+      n += h >= 0;
+    }
+  if (n == 0) return;
   const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
   const Vec3 vi = p_[i].v;
   Event& best = s_[i].cand;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) {
-      const int cell = base + nu.idx[a] + nw.idx[b];
-      if (cell < 0) continue;
-      Vec3 s;
-      (&s.x)[axis] = shift;
-      (&s.x)[u] = nu.shift[a];
-      (&s.x)[w] = nw.shift[b];
-      for (int j = head_[cell]; j >= 0; j = p_[j].next) {
-        const double t = pair_time(ri, vi, j, s);
-        if (t < best.t) best = {t, j, p_[j].count};
-      }
+  for (int k = 0; k < n; ++k) {
+    Vec3 s;
+    (&s.x)[axis] = shift;
+    (&s.x)[u] = nu.shift[slot[k] & 3];
+    (&s.x)[w] = nw.shift[slot[k] >> 2];
+    for (int j = first[k]; j >= 0; j = p_[j].next) {
+      const double t = pair_time(ri, vi, j, s);
+      if (t < best.t) best = {t, j, p_[j].count};
     }
+  }
 }
 
 void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
@@ -498,13 +531,7 @@ void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
   const AxisNeighbours& na = nbr_[axis][cold_[i].c[axis]];
   const int base = na.idx[dir + 1];
   if (base >= 0) {
-    const double shift = na.shift[dir + 1];
-    if (axis == 0)
-      scan_layer<0>(i, base, shift);
-    else if (axis == 1)
-      scan_layer<1>(i, base, shift);
-    else
-      scan_layer<2>(i, base, shift);
+    scan_layer(i, axis, base, na.shift[dir + 1]);
   }
   schedule(i);
 }

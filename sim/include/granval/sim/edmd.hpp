@@ -177,8 +177,7 @@ class EdmdSystem {
   void scan_full(int i);   // s_[i].cand = best collision with all 3^d neighbour cells
   void face_times(int i);  // s_[i].t_face of the current flight
   void predict_after_crossing(int i, int axis, int dir);
-  template <int axis>
-  void scan_layer(int i, int base, double shift);  // s_[i].cand vs the new layer of cells
+  void scan_layer(int i, int axis, int base, double shift);  // s_[i].cand vs the new layer
   // Neighbours of cell coordinate c along one axis, offsets −1, 0, +1 in slots 0..2: the
   // cell-index contribution (coordinate × stride, kNoCell if there is no such cell) and the
   // periodic image shift. Tabulated per axis and coordinate (init_grid).
@@ -221,6 +220,9 @@ class EdmdSystem {
     q.t = t;
   }
   int cell_of(int i) const { return cell_index(cold_[i].c); }
+  // A neighbour's cell index, or the always-empty list when there is no such cell (a summed
+  // index < 0), chosen without a branch.
+  int live_cell(int cell) const { return cell >= 0 ? cell : empty_cell_; }
   int cell_index(const int c[3]) const { return (c[0] * nc_[1] + c[1]) * nc_[2] + c[2]; }
   void cell_insert(int i);
   void cell_remove(int i);
@@ -260,7 +262,8 @@ class EdmdSystem {
   std::vector<Particle> p_;
   std::vector<Cold> cold_;
   std::vector<Sched> s_;
-  std::vector<int> head_;  // first particle of each cell
+  std::vector<int> head_;  // first particle of each cell, and of the empty list empty_cell_
+  int empty_cell_ = 0;
   struct HeapNode {
     double t;
     int id;
