@@ -347,12 +347,15 @@ double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j, const Vec3& 
   const Vec3 dv = b.v - vi;
   const Vec3 dr = ((b.r + b.v * (now_ - b.t)) - ri) + s;
   const double bb = dot(dr, dv);
-  if (bb >= 0.0) return kInf;  // receding
   const double s2 = cfg_.sigma * cfg_.sigma;
   const double dr2 = norm2(dr) - s2;
   const double dv2 = norm2(dv);
   const double disc = bb * bb - dv2 * dr2;
-  if (disc < 0.0) return kInf;  // misses
+  // Receding (bb ≥ 0) is as likely as not, but a pair that approaches and does not miss
+  // (disc ≥ 0) is rare: one branch on both, through min(−bb, disc) ≥ 0, is predicted well
+  // where a branch on bb was mispredicted often (callgrind --branch-sim, EDMD_NOTES.md).
+  // (bb = 0 passes min(−bb, disc) ≥ 0 and is receding: a rare, well-predicted test.)
+  if (!(std::min(-bb, disc) >= 0.0) || bb == 0.0) return kInf;  // receding or missing
   if (dr2 <= 0.0) return now_;  // in contact (round-off) and approaching: collide now
   return now_ + dr2 / (-bb + std::sqrt(disc));  // smaller root, cancellation-free form
 }
