@@ -265,7 +265,8 @@ void EdmdSystem::on_cell_crossing(int i) {
   advance(i, now_);
   const int k = -1 - e.code;  // 2·axis + (dir > 0)
   const int axis = k >> 1;
-  const int dir = (k & 1) ? +1 : -1;
+  const int up = k & 1;  // arithmetic, not branches, on the random direction
+  const int dir = 2 * up - 1;
   Particle& q = p_[i];
   cell_remove(i);
   int c = cold_[i].c[axis] + dir;
@@ -274,7 +275,7 @@ void EdmdSystem::on_cell_crossing(int i) {
   if (c < 0) c = nc_[axis] - 1;
   cold_[i].c[axis] = c;
   // Put the particle exactly on the face it crossed (removes round-off drift from the cells).
-  (&q.r.x)[axis] = lo_[axis] + (dir > 0 ? c : c + 1) * w_[axis];
+  (&q.r.x)[axis] = lo_[axis] + (c + 1 - up) * w_[axis];
   if (axis == 1 && wrap && lees_edwards()) {
     // Through the Lees–Edwards seam: the particle comes back as the image it has become,
     // displaced along x and moving at ∓shear relative to the one it was (SPEC §1's USF).
@@ -290,7 +291,7 @@ void EdmdSystem::on_cell_crossing(int i) {
     return;
   }
   // The flight goes on: only the face time along `axis` changes (one cell width later).
-  const double face = lo_[axis] + (dir > 0 ? c + 1 : c) * w_[axis];
+  const double face = lo_[axis] + (c + up) * w_[axis];
   s_[i].t_face[axis] = std::max(now_, now_ + (face - (&q.r.x)[axis]) / (&q.v.x)[axis]);
   cell_insert(i);
   ++cnt_.crossings;
@@ -558,16 +559,19 @@ void EdmdSystem::face_times(int i) {
 
 inline void EdmdSystem::next_event(int i) {
   Sched& sc = s_[i];
-  Event e = sc.cand;
-  for (int a = 0; a < 3; ++a) {
-    const double t = sc.t_face[a];
-    if (t < e.t) {
-      const int up = (&p_[i].v.x)[a] > 0.0 ? 1 : 0;
-      const bool wall = a == 1 && cfg_.walls && cold_[i].c[1] == (up ? nc_[1] - 1 : 0);
-      e = Event{t, wall ? wall_code(up) : crossing_code(a, up), 0};
-    }
+  // The earliest face (the first axis on a tie), found by arithmetic on comparisons: which
+  // axis comes first, and in which direction, is random, and branches on them were
+  // mispredicted often. A collision wins only if earlier.
+  const double* tf = sc.t_face;
+  int a = static_cast<int>(tf[1] < tf[0]);
+  a += static_cast<int>(tf[2] < tf[a]) * (2 - a);
+  if (tf[a] < sc.cand.t) {
+    const int up = static_cast<int>((&p_[i].v.x)[a] > 0.0);
+    const bool wall = (a == 1) & cfg_.walls & (cold_[i].c[1] == up * (nc_[1] - 1));
+    sc.ev = Event{tf[a], wall ? wall_code(up) : crossing_code(a, up), 0};
+  } else {
+    sc.ev = sc.cand;
   }
-  sc.ev = e;
 }
 
 inline void EdmdSystem::schedule(int i) {
