@@ -619,16 +619,16 @@ void EdmdSystem::q_reset() {
   bucket_.assign(static_cast<std::size_t>(nb_), -1);
   cur_.clear();
   ov_head_ = -1;
-  for (int i = 0; i < N; ++i) q_push_list(i, ov_head_);
+  for (int i = 0; i < N; ++i) q_push_overflow(i);
   q_new_window();
 }
 
-void EdmdSystem::q_push_list(int i, int& head) {
+void EdmdSystem::q_push_overflow(int i) {
   Sched& sc = s_[i];
   sc.qprev = -1;
-  sc.qnext = head;
-  if (head >= 0) s_[head].qprev = i;
-  head = i;
+  sc.qnext = ov_head_;
+  if (ov_head_ >= 0) s_[ov_head_].qprev = i;
+  ov_head_ = i;
 }
 
 void EdmdSystem::q_new_window() {
@@ -663,10 +663,13 @@ inline void EdmdSystem::q_insert(int i) {
       cur_.push_back({t, i});
       heap_up(static_cast<int>(cur_.size()) - 1);
     } else {
-      q_push_list(i, bucket_[b]);
+      // Singly linked: no write to the record of the particle already there (a cache miss
+      // and, whether the bucket was empty, a mispredicted branch, at almost every event).
+      s_[i].qnext = bucket_[b];
+      bucket_[b] = i;
     }
   } else {
-    q_push_list(i, ov_head_);
+    q_push_overflow(i);
   }
 }
 
@@ -687,12 +690,18 @@ inline void EdmdSystem::q_remove(int i) {
     }
     return;
   }
+  if (!listed) {
+    // A bucket holds about one event, and only the partner of a collision leaves one before
+    // its time: finding the predecessor is cheap.
+    int* link = &bucket_[b];
+    while (*link != i) link = &s_[*link].qnext;
+    *link = sc.qnext;
+    return;
+  }
   if (sc.qprev >= 0)
     s_[sc.qprev].qnext = sc.qnext;
-  else if (listed)
-    ov_head_ = sc.qnext;
   else
-    bucket_[b] = sc.qnext;
+    ov_head_ = sc.qnext;
   if (sc.qnext >= 0) s_[sc.qnext].qprev = sc.qprev;
 }
 

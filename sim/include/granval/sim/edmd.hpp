@@ -155,7 +155,9 @@ class EdmdSystem {
     Event ev;                            // the scheduled event
     Event cand;                          // best collision found by the last scan
     double t_face[3] = {0.0, 0.0, 0.0};  // when the current flight reaches the next cell face
-    int qnext = -1, qprev = -1;          // calendar list links; in the heap: qprev = position
+    // Calendar links: the next in a bucket or the overflow list; qprev is the previous one in
+    // the overflow list (doubly linked: it can be long) and the position in the heap.
+    int qnext = -1, qprev = -1;
   };
 
   // Handlers, one per event kind.
@@ -228,13 +230,14 @@ class EdmdSystem {
   void cell_remove(int i);
 
   // Event calendar (bucket queue after Paul 2007, J. Comput. Phys. 221, 615): the window
-  // [t0_, t0_ + nb_·bw) is cut into nb_ buckets of width bw; a bucket is an unsorted doubly
+  // [t0_, t0_ + nb_·bw) is cut into nb_ buckets of width bw; a bucket is an unsorted singly
   // linked list of particles; only the current bucket's events are ordered, in a small binary
-  // heap (cur_). Events beyond the window wait unsorted in the overflow list; when the window
-  // is exhausted a new one starts at the earliest pending event (q_new_window). O(1) per
-  // event. Window = kWindow × (time by which half the pending events fall due, set by q_reset
-  // at every resync), kBucketsPerEvent·N buckets: within 1% of the fewest instructions over
-  // kWindow 1–8 × 0.5–2 buckets per particle (callgrind, φ = 0.007, bench/RESULTS.md).
+  // heap (cur_). Events beyond the window wait unsorted in the (doubly linked) overflow list;
+  // when the window is exhausted a new one starts at the earliest pending event
+  // (q_new_window). O(1) per event. Window = kWindow × (time by which half the pending events
+  // fall due, set by q_reset at every resync), kBucketsPerEvent·N buckets: within 1% of the
+  // fewest instructions over kWindow 1–8 × 0.5–2 buckets per particle (callgrind, φ = 0.007,
+  // bench/RESULTS.md).
   static constexpr double kWindow = 4.0, kBucketsPerEvent = 1.0;
   // Where an event of time t is: bucket floor((t − t0_)/bw) if < nb_ (in the heap if it is
   // ≤ cur_bucket_), else the overflow list. Fixed between q_reset/q_new_window, so a queued
@@ -243,7 +246,7 @@ class EdmdSystem {
   void q_reset();       // rebuilds the calendar from the events of all particles (bucket width)
   void q_new_window();  // starts a window at the earliest pending event (all in the overflow)
   void q_insert(int i);
-  void q_push_list(int i, int& head);
+  void q_push_overflow(int i);
   void q_remove(int i);  // call before s_[i].ev changes
   int q_top();           // particle with the earliest event, or -1 when none is finite
   void heap_up(int pos);
