@@ -637,7 +637,7 @@ void EdmdSystem::q_new_window() {
   double t_min = kInf;
   for (int j = ov_head_; j >= 0; j = s_[j].qnext) t_min = std::min(t_min, s_[j].ev.t);
   if (!(t_min < kInf)) {  // nothing finite pending: the calendar is empty; a finite event
-    t0_ = now_;           // queued later goes to the heap (slot < nb_ ≤ cur_bucket_) or to
+    t0_ = now_;           // queued later goes to cur_ (slot < nb_ ≤ cur_bucket_) or to
     cur_bucket_ = nb_;    // the overflow list, and q_top opens a new window
     return;
   }
@@ -654,14 +654,13 @@ void EdmdSystem::q_new_window() {
 
 inline void EdmdSystem::q_insert(int i) {
   // The bucket index is non-decreasing in t, so every event in a later bucket is later than
-  // every event in the heap, and events of equal time share a bucket.
+  // every event in cur_, and events of equal time share a bucket.
   const double t = s_[i].ev.t;
   const double x = q_slot(t);
   if (x < static_cast<double>(nb_)) {
     const int b = static_cast<int>(x);
     if (b <= cur_bucket_) {
-      cur_.push_back({t, i});
-      heap_up(static_cast<int>(cur_.size()) - 1);
+      cur_push(t, i);
     } else {
       // Singly linked: no write to the record of the particle already there (a cache miss
       // and, whether the bucket was empty, a mispredicted branch, at almost every event).
@@ -678,16 +677,10 @@ inline void EdmdSystem::q_remove(int i) {
   const double x = q_slot(sc.ev.t);
   const bool listed = !(x < static_cast<double>(nb_));
   const int b = listed ? -1 : static_cast<int>(x);
-  if (!listed && b <= cur_bucket_) {  // in the heap
-    const int k = sc.qprev;
-    const HeapNode last = cur_.back();
-    cur_.pop_back();
-    if (k < static_cast<int>(cur_.size())) {
-      cur_[k] = last;
-      s_[last.id].qprev = k;
-      heap_up(k);
-      heap_down(s_[last.id].qprev);
-    }
+  if (!listed && b <= cur_bucket_) {  // in the current bucket: almost always its earliest
+    auto k = cur_.end() - 1;
+    while (k->id != i) --k;
+    cur_.erase(k);
     return;
   }
   if (!listed) {
@@ -712,7 +705,7 @@ inline int EdmdSystem::q_top() {
       if (cur_bucket_ >= nb_) return -1;  // no finite event pending
       continue;
     }
-    // Move the next bucket into the heap, and prefetch the particles of the one after it
+    // Move the next bucket into cur_, and prefetch the particles of the one after it
     // (their events come next; the handlers would otherwise wait for memory).
     int j = bucket_[++cur_bucket_];
     bucket_[cur_bucket_] = -1;
@@ -725,41 +718,30 @@ inline int EdmdSystem::q_top() {
     }
     while (j >= 0) {
       const int next = s_[j].qnext;
-      cur_.push_back({s_[j].ev.t, j});
-      heap_up(static_cast<int>(cur_.size()) - 1);
+      cur_push(s_[j].ev.t, j);
       j = next;
     }
   }
-  return cur_[0].id;
+  return cur_.back().id;
 }
 
-void EdmdSystem::heap_up(int k) {
-  const HeapNode x = cur_[k];
-  while (k > 0) {
-    const int parent = (k - 1) >> 1;
-    if (!(x.t < cur_[parent].t)) break;
-    cur_[k] = cur_[parent];
-    s_[cur_[k].id].qprev = k;
-    k = parent;
+inline void EdmdSystem::cur_push(double t, int i) {
+  // The current bucket holds a few events (at most 14 in bench_edmd's workloads), in
+  // decreasing time: the earliest is taken from the back without a comparison (the sift-down
+  // of a heap after each was mispredicted often). Of equal times the one queued last comes
+  // first. A crowded bucket (many distinct times, never seen) is searched by bisection.
+  if (cur_.size() > 32) {
+    const auto later = [](double t_new, const Pending& e) { return e.t < t_new; };
+    cur_.insert(std::upper_bound(cur_.begin(), cur_.end(), t, later), {t, i});
+    return;
   }
-  cur_[k] = x;
-  s_[x.id].qprev = k;
-}
-
-void EdmdSystem::heap_down(int k) {
-  const int n = static_cast<int>(cur_.size());
-  const HeapNode x = cur_[k];
-  for (;;) {
-    int child = 2 * k + 1;
-    if (child >= n) break;
-    if (child + 1 < n && cur_[child + 1].t < cur_[child].t) ++child;
-    if (!(cur_[child].t < x.t)) break;
-    cur_[k] = cur_[child];
-    s_[cur_[k].id].qprev = k;
-    k = child;
+  cur_.push_back({t, i});
+  auto k = cur_.end() - 1;
+  while (k != cur_.begin() && (k - 1)->t < t) {
+    *k = *(k - 1);
+    --k;
   }
-  cur_[k] = x;
-  s_[x.id].qprev = k;
+  *k = {t, i};
 }
 
 }  // namespace granval::sim

@@ -131,6 +131,25 @@ TEST(EdmdConservation, ElasticEnergyAndMomentumToRoundOff) {
   EXPECT_LE(s.max_overlap(), 1e-10 * cfg.sigma);
 }
 
+TEST(EdmdCalendar, CrowdedBucketStillTakesEventsInTimeOrder) {
+  // Checks the calendar when hundreds of events share its current bucket (the bench workloads
+  // have at most 14 there, and a longer one is searched by bisection): 90% of the particles
+  // nearly at rest put the bucket width far above the fast particles' event spacing. Events
+  // taken out of time order let spheres pass into each other; a reversed order comparison
+  // gave overlaps of 0.3 σ here. Tolerances as in EdmdConservation (round-off only).
+  const EdmdConfig cfg = periodic_cube(2000, 0.05, 1.0);
+  Rng rng(3);
+  std::vector<Vec3> r, v;
+  EdmdSystem::random_state(cfg, 2000, 1.0, 0.0, 0.0, rng, r, v);
+  for (int i = 0; i < 1800; ++i) v[i] = v[i] * 1e-4;
+  EdmdSystem s(cfg, r, v, &rng);
+  const double E0 = s.kinetic_energy();
+  s.run_until(2.0);
+  EXPECT_GT(s.counters().collisions, 500);
+  EXPECT_NEAR(s.kinetic_energy() / E0 - 1.0, 0.0, 1e-12);
+  EXPECT_LE(s.max_overlap(), 1e-10 * cfg.sigma);
+}
+
 TEST(EdmdOverlap, NeverAtDenseInelasticWithWalls) {
   // Checks that no pair ever overlaps (beyond round-off) at a denser state (φ = 0.1) with
   // inelastic collisions and thermal walls moving in opposite directions, checked at 40

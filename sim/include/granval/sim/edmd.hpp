@@ -156,7 +156,7 @@ class EdmdSystem {
     Event cand;                          // best collision found by the last scan
     double t_face[3] = {0.0, 0.0, 0.0};  // when the current flight reaches the next cell face
     // Calendar links: the next in a bucket or the overflow list; qprev is the previous one in
-    // the overflow list (doubly linked: it can be long) and the position in the heap.
+    // the overflow list (doubly linked: it can be long).
     int qnext = -1, qprev = -1;
   };
 
@@ -231,15 +231,15 @@ class EdmdSystem {
 
   // Event calendar (bucket queue after Paul 2007, J. Comput. Phys. 221, 615): the window
   // [t0_, t0_ + nb_·bw) is cut into nb_ buckets of width bw; a bucket is an unsorted singly
-  // linked list of particles; only the current bucket's events are ordered, in a small binary
-  // heap (cur_). Events beyond the window wait unsorted in the (doubly linked) overflow list;
+  // linked list of particles; only the current bucket's events are ordered, in a small sorted
+  // array (cur_). Events beyond the window wait unsorted in the (doubly linked) overflow list;
   // when the window is exhausted a new one starts at the earliest pending event
   // (q_new_window). O(1) per event. Window = kWindow × (time by which half the pending events
   // fall due, set by q_reset at every resync), kBucketsPerEvent·N buckets: within 1% of the
   // fewest instructions over kWindow 1–8 × 0.5–2 buckets per particle (callgrind, φ = 0.007,
   // bench/RESULTS.md).
   static constexpr double kWindow = 4.0, kBucketsPerEvent = 1.0;
-  // Where an event of time t is: bucket floor((t − t0_)/bw) if < nb_ (in the heap if it is
+  // Where an event of time t is: bucket floor((t − t0_)/bw) if < nb_ (in cur_ if it is
   // ≤ cur_bucket_), else the overflow list. Fixed between q_reset/q_new_window, so a queued
   // event's place follows from its time alone.
   double q_slot(double t) const { return (t - t0_) * inv_bw_; }
@@ -247,10 +247,9 @@ class EdmdSystem {
   void q_new_window();  // starts a window at the earliest pending event (all in the overflow)
   void q_insert(int i);
   void q_push_overflow(int i);
-  void q_remove(int i);  // call before s_[i].ev changes
-  int q_top();           // particle with the earliest event, or -1 when none is finite
-  void heap_up(int pos);
-  void heap_down(int pos);
+  void q_remove(int i);            // call before s_[i].ev changes
+  int q_top();                     // particle with the earliest event, or -1 when none is finite
+  void cur_push(double t, int i);  // into the current bucket, kept sorted
 
   EdmdConfig cfg_;
   Rng* rng_;
@@ -267,12 +266,12 @@ class EdmdSystem {
   std::vector<Sched> s_;
   std::vector<int> head_;  // first particle of each cell, and of the empty list empty_cell_
   int empty_cell_ = 0;
-  struct HeapNode {
+  struct Pending {
     double t;
     int id;
   };
   std::vector<int> bucket_;      // first particle of each bucket
-  std::vector<HeapNode> cur_;    // heap of the current bucket
+  std::vector<Pending> cur_;     // the current bucket, latest first
   std::vector<double> scratch_;  // q_reset's work array
   int ov_head_ = -1;             // first particle of the overflow list
   int cur_bucket_ = 0, nb_ = 0;
