@@ -563,12 +563,15 @@ inline void EdmdSystem::next_event(int i) {
   // axis comes first, and in which direction, is random, and branches on them were
   // mispredicted often. A collision wins only if earlier.
   const double* tf = sc.t_face;
-  int a = static_cast<int>(tf[1] < tf[0]);
-  a += static_cast<int>(tf[2] < tf[a]) * (2 - a);
-  if (tf[a] < sc.cand.t) {
+  const double t01 = std::min(tf[0], tf[1]);  // tf[1] only if earlier
+  const int a01 = static_cast<int>(tf[1] < tf[0]);
+  const int a2 = static_cast<int>(tf[2] < t01);
+  const int a = a01 + a2 * (2 - a01);
+  const double t = std::min(t01, tf[2]);
+  if (t < sc.cand.t) {
     const int up = static_cast<int>((&p_[i].v.x)[a] > 0.0);
     const bool wall = (a == 1) & cfg_.walls & (cold_[i].c[1] == up * (nc_[1] - 1));
-    sc.ev = Event{tf[a], wall ? wall_code(up) : crossing_code(a, up), 0};
+    sc.ev = Event{t, wall ? wall_code(up) : crossing_code(a, up), 0};
   } else {
     sc.ev = sc.cand;
   }
