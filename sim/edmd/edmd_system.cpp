@@ -354,7 +354,7 @@ double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j, const Vec3& 
   const double disc = bb * bb - dv2 * dr2;
   // Receding (bb ≥ 0) is as likely as not, but a pair that approaches and does not miss
   // (disc ≥ 0) is rare: one branch on both, through min(−bb, disc) ≥ 0, is predicted well
-  // where a branch on bb was mispredicted often (callgrind --branch-sim, EDMD_NOTES.md).
+  // where a branch on bb was mispredicted often (callgrind --branch-sim, bench/RESULTS.md).
   // (bb = 0 passes min(−bb, disc) ≥ 0 and is receding: a rare, well-predicted test.)
   if (!(std::min(-bb, disc) >= 0.0) || bb == 0.0) return kInf;  // receding or missing
   if (dr2 <= 0.0) return now_;  // in contact (round-off) and approaching: collide now
@@ -411,7 +411,7 @@ void EdmdSystem::scan_full(int i) {
   const AxisNeighbours& nz = nbr_[2][c[2]];
   // Gather the non-empty cells first, then test their particles: whether a cell is empty is
   // a coin toss at the occupancies used (70% empty at 0.35), and a mispredicted branch per
-  // cell cost more than the gathering (callgrind --branch-sim, EDMD_NOTES.md).
+  // cell cost more than the gathering (callgrind --branch-sim, bench/RESULTS.md).
   int first[27];
   std::uint8_t slot[27];  // a | b << 2 | e << 4: which neighbour, for the image shift
   int n = 0;
@@ -732,7 +732,8 @@ inline void EdmdSystem::cur_push(double t, int i) {
   // The current bucket holds a few events (at most 14 in bench_edmd's workloads), in
   // decreasing time: the earliest is taken from the back without a comparison (the sift-down
   // of a heap after each was mispredicted often). Of equal times the one queued last comes
-  // first. A crowded bucket (many distinct times, never seen) is searched by bisection.
+  // first. A crowded bucket (many distinct times: never in the bench workloads, but see
+  // EdmdCalendar.CrowdedBucketStillTakesEventsInTimeOrder) is searched by bisection.
   if (cur_.size() > 32) {
     const auto later = [](double t_new, const Pending& e) { return e.t < t_new; };
     cur_.insert(std::upper_bound(cur_.begin(), cur_.end(), t, later), {t, i});
