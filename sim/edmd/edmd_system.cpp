@@ -142,7 +142,9 @@ void EdmdSystem::init_grid(std::size_t N, const std::vector<Vec3>* v, const int*
   stride_[0] = nc_[1] * nc_[2];
   stride_[1] = nc_[2];
   stride_[2] = 1;
-  head_.assign(static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2], -1);
+  // One more list than cells: the last stays empty and stands in for a missing neighbour.
+  empty_cell_ = nc_[0] * nc_[1] * nc_[2];
+  head_.assign(static_cast<std::size_t>(empty_cell_) + 1, -1);
   init_neighbours();
   p_.resize(N);
   cold_.resize(N);
@@ -263,7 +265,8 @@ void EdmdSystem::on_cell_crossing(int i) {
   advance(i, now_);
   const int k = -1 - e.code;  // 2·axis + (dir > 0)
   const int axis = k >> 1;
-  const int dir = (k & 1) ? +1 : -1;
+  const int up = k & 1;  // arithmetic, not branches, on the random direction
+  const int dir = 2 * up - 1;
   Particle& q = p_[i];
   cell_remove(i);
   int c = cold_[i].c[axis] + dir;
@@ -272,7 +275,7 @@ void EdmdSystem::on_cell_crossing(int i) {
   if (c < 0) c = nc_[axis] - 1;
   cold_[i].c[axis] = c;
   // Put the particle exactly on the face it crossed (removes round-off drift from the cells).
-  (&q.r.x)[axis] = lo_[axis] + (dir > 0 ? c : c + 1) * w_[axis];
+  (&q.r.x)[axis] = lo_[axis] + (c + 1 - up) * w_[axis];
   if (axis == 1 && wrap && lees_edwards()) {
     // Through the Lees–Edwards seam: the particle comes back as the image it has become,
     // displaced along x and moving at ∓shear relative to the one it was (SPEC §1's USF).
@@ -288,7 +291,7 @@ void EdmdSystem::on_cell_crossing(int i) {
     return;
   }
   // The flight goes on: only the face time along `axis` changes (one cell width later).
-  const double face = lo_[axis] + (dir > 0 ? c + 1 : c) * w_[axis];
+  const double face = lo_[axis] + (c + up) * w_[axis];
   s_[i].t_face[axis] = std::max(now_, now_ + (face - (&q.r.x)[axis]) / (&q.v.x)[axis]);
   cell_insert(i);
   ++cnt_.crossings;
@@ -345,12 +348,15 @@ double EdmdSystem::pair_time(const Vec3& ri, const Vec3& vi, int j, const Vec3& 
   const Vec3 dv = b.v - vi;
   const Vec3 dr = ((b.r + b.v * (now_ - b.t)) - ri) + s;
   const double bb = dot(dr, dv);
-  if (bb >= 0.0) return kInf;  // receding
   const double s2 = cfg_.sigma * cfg_.sigma;
   const double dr2 = norm2(dr) - s2;
   const double dv2 = norm2(dv);
   const double disc = bb * bb - dv2 * dr2;
-  if (disc < 0.0) return kInf;  // misses
+  // Receding (bb ≥ 0) is as likely as not, but a pair that approaches and does not miss
+  // (disc ≥ 0) is rare: one branch on both, through min(−bb, disc) ≥ 0, is predicted well
+  // where a branch on bb was mispredicted often (callgrind --branch-sim, bench/RESULTS.md).
+  // (bb = 0 passes min(−bb, disc) ≥ 0 and is receding: a rare, well-predicted test.)
+  if (!(std::min(-bb, disc) >= 0.0) || bb == 0.0) return kInf;  // receding or missing
   if (dr2 <= 0.0) return now_;  // in contact (round-off) and approaching: collide now
   return now_ + dr2 / (-bb + std::sqrt(disc));  // smaller root, cancellation-free form
 }
@@ -403,16 +409,38 @@ void EdmdSystem::scan_full(int i) {
   const AxisNeighbours& nx = nbr_[0][c[0]];
   const AxisNeighbours& ny = nbr_[1][c[1]];
   const AxisNeighbours& nz = nbr_[2][c[2]];
+  // Gather the non-empty cells first, then test their particles: whether a cell is empty is
+  // a coin toss at the occupancies used (70% empty at 0.35), and a mispredicted branch per
+  // cell cost more than the gathering (callgrind --branch-sim, bench/RESULTS.md).
+  int first[27];
+  std::uint8_t slot[27];  // a | b << 2 | e << 4: which neighbour, for the image shift
+  int n = 0;
+  const auto test_gathered = [&] {
+    for (int k = 0; k < n; ++k) {
+      const Vec3 s{nx.shift[slot[k] & 3], ny.shift[(slot[k] >> 2) & 3], nz.shift[slot[k] >> 4]};
+      for (int j = first[k]; j >= 0; j = p_[j].next) {
+        if (j == i) continue;
+        const double t = pair_time(ri, vi, j, s);
+        if (t < best.t) best = {t, j, p_[j].count};
+      }
+    }
+    n = 0;
+  };
   for (int b = 0; b < 3; ++b) {
     if (ny.shift[b] != 0.0 && lees_edwards()) {  // across the seam: the sliding images
+      test_gathered();                           // (keeps the order of the tests)
       scan_seam(i, ny.shift[b] > 0.0 ? 1 : -1, ny.idx[b] / stride_[1], ri, vi, best);
       continue;
     }
     for (int a = 0; a < 3; ++a)
-      for (int e = 0; e < 3; ++e)
-        scan_cell(i, nx.idx[a] + ny.idx[b] + nz.idx[e], ri, vi,
-                  Vec3{nx.shift[a], ny.shift[b], nz.shift[e]}, best);
+      for (int e = 0; e < 3; ++e) {
+        const int h = head_[live_cell(nx.idx[a] + ny.idx[b] + nz.idx[e])];
+        first[n] = h;
+        slot[n] = static_cast<std::uint8_t>(a | b << 2 | e << 4);
+        n += h >= 0;
+      }
   }
+  test_gathered();
   s_[i].cand = best;
 }
 
@@ -459,29 +487,38 @@ void EdmdSystem::on_shift() {
           predict_full(j);
 }
 
-template <int axis>
-void EdmdSystem::scan_layer(int i, int base, double shift) {
-  // The 3×3 layer of cells at cell-index offset `base` along `axis`, across the other axes.
-  constexpr int u = axis == 0 ? 1 : 0, w = axis == 2 ? 1 : 2;
+void EdmdSystem::scan_layer(int i, int axis, int base, double shift) {
+  // The 3×3 layer of cells at cell-index offset `base` along `axis`, across the other axes
+  // u < w; non-empty cells gathered first, as in scan_full. The axis is a run-time argument:
+  // the axis of the next crossing is random, and a branch on it was mispredicted often.
+  const int u = static_cast<int>(axis == 0), w = 2 - static_cast<int>(axis == 2);
   const int* c = cold_[i].c;
   const AxisNeighbours& nu = nbr_[u][c[u]];
   const AxisNeighbours& nw = nbr_[w][c[w]];
+  int first[9];
+  std::uint8_t slot[9];  // a | b << 2
+  int n = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      const int h = head_[live_cell(base + nu.idx[a] + nw.idx[b])];
+      first[n] = h;
+      slot[n] = static_cast<std::uint8_t>(a | b << 2);
+      n += h >= 0;
+    }
+  if (n == 0) return;
   const Vec3 ri = p_[i].r + p_[i].v * (now_ - p_[i].t);
   const Vec3 vi = p_[i].v;
   Event& best = s_[i].cand;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) {
-      const int cell = base + nu.idx[a] + nw.idx[b];
-      if (cell < 0) continue;
-      Vec3 s;
-      (&s.x)[axis] = shift;
-      (&s.x)[u] = nu.shift[a];
-      (&s.x)[w] = nw.shift[b];
-      for (int j = head_[cell]; j >= 0; j = p_[j].next) {
-        const double t = pair_time(ri, vi, j, s);
-        if (t < best.t) best = {t, j, p_[j].count};
-      }
+  for (int k = 0; k < n; ++k) {
+    Vec3 s;
+    (&s.x)[axis] = shift;
+    (&s.x)[u] = nu.shift[slot[k] & 3];
+    (&s.x)[w] = nw.shift[slot[k] >> 2];
+    for (int j = first[k]; j >= 0; j = p_[j].next) {
+      const double t = pair_time(ri, vi, j, s);
+      if (t < best.t) best = {t, j, p_[j].count};
     }
+  }
 }
 
 void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
@@ -498,13 +535,7 @@ void EdmdSystem::predict_after_crossing(int i, int axis, int dir) {
   const AxisNeighbours& na = nbr_[axis][cold_[i].c[axis]];
   const int base = na.idx[dir + 1];
   if (base >= 0) {
-    const double shift = na.shift[dir + 1];
-    if (axis == 0)
-      scan_layer<0>(i, base, shift);
-    else if (axis == 1)
-      scan_layer<1>(i, base, shift);
-    else
-      scan_layer<2>(i, base, shift);
+    scan_layer(i, axis, base, na.shift[dir + 1]);
   }
   schedule(i);
 }
@@ -528,16 +559,22 @@ void EdmdSystem::face_times(int i) {
 
 inline void EdmdSystem::next_event(int i) {
   Sched& sc = s_[i];
-  Event e = sc.cand;
-  for (int a = 0; a < 3; ++a) {
-    const double t = sc.t_face[a];
-    if (t < e.t) {
-      const int up = (&p_[i].v.x)[a] > 0.0 ? 1 : 0;
-      const bool wall = a == 1 && cfg_.walls && cold_[i].c[1] == (up ? nc_[1] - 1 : 0);
-      e = Event{t, wall ? wall_code(up) : crossing_code(a, up), 0};
-    }
+  // The earliest face (the first axis on a tie), found by arithmetic on comparisons: which
+  // axis comes first, and in which direction, is random, and branches on them were
+  // mispredicted often. A collision wins only if earlier.
+  const double* tf = sc.t_face;
+  const double t01 = std::min(tf[0], tf[1]);  // tf[1] only if earlier
+  const int a01 = static_cast<int>(tf[1] < tf[0]);
+  const int a2 = static_cast<int>(tf[2] < t01);
+  const int a = a01 + a2 * (2 - a01);
+  const double t = std::min(t01, tf[2]);
+  if (t < sc.cand.t) {
+    const int up = static_cast<int>((&p_[i].v.x)[a] > 0.0);
+    const bool wall = (a == 1) & cfg_.walls & (cold_[i].c[1] == up * (nc_[1] - 1));
+    sc.ev = Event{t, wall ? wall_code(up) : crossing_code(a, up), 0};
+  } else {
+    sc.ev = sc.cand;
   }
-  sc.ev = e;
 }
 
 inline void EdmdSystem::schedule(int i) {
@@ -585,16 +622,16 @@ void EdmdSystem::q_reset() {
   bucket_.assign(static_cast<std::size_t>(nb_), -1);
   cur_.clear();
   ov_head_ = -1;
-  for (int i = 0; i < N; ++i) q_push_list(i, ov_head_);
+  for (int i = 0; i < N; ++i) q_push_overflow(i);
   q_new_window();
 }
 
-void EdmdSystem::q_push_list(int i, int& head) {
+void EdmdSystem::q_push_overflow(int i) {
   Sched& sc = s_[i];
   sc.qprev = -1;
-  sc.qnext = head;
-  if (head >= 0) s_[head].qprev = i;
-  head = i;
+  sc.qnext = ov_head_;
+  if (ov_head_ >= 0) s_[ov_head_].qprev = i;
+  ov_head_ = i;
 }
 
 void EdmdSystem::q_new_window() {
@@ -603,7 +640,7 @@ void EdmdSystem::q_new_window() {
   double t_min = kInf;
   for (int j = ov_head_; j >= 0; j = s_[j].qnext) t_min = std::min(t_min, s_[j].ev.t);
   if (!(t_min < kInf)) {  // nothing finite pending: the calendar is empty; a finite event
-    t0_ = now_;           // queued later goes to the heap (slot < nb_ ≤ cur_bucket_) or to
+    t0_ = now_;           // queued later goes to cur_ (slot < nb_ ≤ cur_bucket_) or to
     cur_bucket_ = nb_;    // the overflow list, and q_top opens a new window
     return;
   }
@@ -620,19 +657,21 @@ void EdmdSystem::q_new_window() {
 
 inline void EdmdSystem::q_insert(int i) {
   // The bucket index is non-decreasing in t, so every event in a later bucket is later than
-  // every event in the heap, and events of equal time share a bucket.
+  // every event in cur_, and events of equal time share a bucket.
   const double t = s_[i].ev.t;
   const double x = q_slot(t);
   if (x < static_cast<double>(nb_)) {
     const int b = static_cast<int>(x);
     if (b <= cur_bucket_) {
-      cur_.push_back({t, i});
-      heap_up(static_cast<int>(cur_.size()) - 1);
+      cur_push(t, i);
     } else {
-      q_push_list(i, bucket_[b]);
+      // Singly linked: no write to the record of the particle already there (a cache miss
+      // and, whether the bucket was empty, a mispredicted branch, at almost every event).
+      s_[i].qnext = bucket_[b];
+      bucket_[b] = i;
     }
   } else {
-    q_push_list(i, ov_head_);
+    q_push_overflow(i);
   }
 }
 
@@ -641,24 +680,24 @@ inline void EdmdSystem::q_remove(int i) {
   const double x = q_slot(sc.ev.t);
   const bool listed = !(x < static_cast<double>(nb_));
   const int b = listed ? -1 : static_cast<int>(x);
-  if (!listed && b <= cur_bucket_) {  // in the heap
-    const int k = sc.qprev;
-    const HeapNode last = cur_.back();
-    cur_.pop_back();
-    if (k < static_cast<int>(cur_.size())) {
-      cur_[k] = last;
-      s_[last.id].qprev = k;
-      heap_up(k);
-      heap_down(s_[last.id].qprev);
-    }
+  if (!listed && b <= cur_bucket_) {  // in the current bucket: almost always its earliest
+    auto k = cur_.end() - 1;
+    while (k->id != i) --k;
+    cur_.erase(k);
+    return;
+  }
+  if (!listed) {
+    // A bucket holds about one event, and only the partner of a collision leaves one before
+    // its time: finding the predecessor is cheap.
+    int* link = &bucket_[b];
+    while (*link != i) link = &s_[*link].qnext;
+    *link = sc.qnext;
     return;
   }
   if (sc.qprev >= 0)
     s_[sc.qprev].qnext = sc.qnext;
-  else if (listed)
-    ov_head_ = sc.qnext;
   else
-    bucket_[b] = sc.qnext;
+    ov_head_ = sc.qnext;
   if (sc.qnext >= 0) s_[sc.qnext].qprev = sc.qprev;
 }
 
@@ -669,7 +708,7 @@ inline int EdmdSystem::q_top() {
       if (cur_bucket_ >= nb_) return -1;  // no finite event pending
       continue;
     }
-    // Move the next bucket into the heap, and prefetch the particles of the one after it
+    // Move the next bucket into cur_, and prefetch the particles of the one after it
     // (their events come next; the handlers would otherwise wait for memory).
     int j = bucket_[++cur_bucket_];
     bucket_[cur_bucket_] = -1;
@@ -682,41 +721,31 @@ inline int EdmdSystem::q_top() {
     }
     while (j >= 0) {
       const int next = s_[j].qnext;
-      cur_.push_back({s_[j].ev.t, j});
-      heap_up(static_cast<int>(cur_.size()) - 1);
+      cur_push(s_[j].ev.t, j);
       j = next;
     }
   }
-  return cur_[0].id;
+  return cur_.back().id;
 }
 
-void EdmdSystem::heap_up(int k) {
-  const HeapNode x = cur_[k];
-  while (k > 0) {
-    const int parent = (k - 1) >> 1;
-    if (!(x.t < cur_[parent].t)) break;
-    cur_[k] = cur_[parent];
-    s_[cur_[k].id].qprev = k;
-    k = parent;
+inline void EdmdSystem::cur_push(double t, int i) {
+  // The current bucket holds a few events (at most 14 in bench_edmd's workloads), in
+  // decreasing time: the earliest is taken from the back without a comparison (the sift-down
+  // of a heap after each was mispredicted often). Of equal times the one queued last comes
+  // first. A crowded bucket (many distinct times: never in the bench workloads, but see
+  // EdmdCalendar.CrowdedBucketStillTakesEventsInTimeOrder) is searched by bisection.
+  if (cur_.size() > 32) {
+    const auto later = [](double t_new, const Pending& e) { return e.t < t_new; };
+    cur_.insert(std::upper_bound(cur_.begin(), cur_.end(), t, later), {t, i});
+    return;
   }
-  cur_[k] = x;
-  s_[x.id].qprev = k;
-}
-
-void EdmdSystem::heap_down(int k) {
-  const int n = static_cast<int>(cur_.size());
-  const HeapNode x = cur_[k];
-  for (;;) {
-    int child = 2 * k + 1;
-    if (child >= n) break;
-    if (child + 1 < n && cur_[child + 1].t < cur_[child].t) ++child;
-    if (!(cur_[child].t < x.t)) break;
-    cur_[k] = cur_[child];
-    s_[cur_[k].id].qprev = k;
-    k = child;
+  cur_.push_back({t, i});
+  auto k = cur_.end() - 1;
+  while (k != cur_.begin() && (k - 1)->t < t) {
+    *k = *(k - 1);
+    --k;
   }
-  cur_[k] = x;
-  s_[x.id].qprev = k;
+  *k = {t, i};
 }
 
 }  // namespace granval::sim
