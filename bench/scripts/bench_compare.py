@@ -3,9 +3,10 @@
 
     bench/scripts/bench_compare.py bench/results/bench_edmd.json new.json [--threshold 0.05]
 
-For every benchmark present in both files it prints the throughput figures (the user counters
-whose name says "per" or ends in "/s", higher is better) and the CPU time per iteration (lower
-is better), old → new and the ratio, and flags a change beyond the threshold (default 5%, the
+For every benchmark present in both files it prints the throughput figures (user counters
+ending in "/s", "_per_cpu_s" or "_per_wall_s": higher is better), the costs (CPU time per
+iteration, "bytes_per_particle", "ns_per_…": lower is better) and the other "per" counters
+(for information, never flagged), old → new and the ratio, and flags a change beyond the threshold (default 5%, the
 run-to-run spread of interleaved runs on the 2-core machine, bench/RESULTS.md). Exit 1 if any
 figure got worse beyond the threshold, so a slowdown shows in review; 0 otherwise. The two
 files' machine contexts (host, CPUs, load average, build type) are printed first: a comparison
@@ -27,9 +28,18 @@ def load(path):
     return d.get("context", {}), runs
 
 
+def better(k):
+    """+1: higher is better, −1: lower is better, 0: neither (information)."""
+    if k.endswith(("/s", "_per_cpu_s", "_per_wall_s")):
+        return 1
+    if k.startswith(("bytes_per_", "ns_per_")):
+        return -1
+    return 0
+
+
 def figures(b):
-    """(name, value, higher_is_better) of one benchmark run."""
-    out = [("cpu_time/" + b.get("time_unit", "ns"), b["cpu_time"], False)]
+    """(name, value, better) of one benchmark run."""
+    out = [("cpu_time/" + b.get("time_unit", "ns"), b["cpu_time"], -1)]
     skip = {"name", "run_name", "run_type", "repetitions", "repetition_index", "threads",
             "iterations", "real_time", "cpu_time", "time_unit", "family_index",
             "per_family_instance_index", "aggregate_name", "aggregate_unit", "label"}
@@ -37,12 +47,12 @@ def figures(b):
         if k in skip or not isinstance(v, (int, float)):
             continue
         if "per" in k or k.endswith("/s"):
-            out.append((k, float(v), True))
+            out.append((k, float(v), better(k)))
     return out
 
 
 def collect(runs):
-    """figure name → (median over the repetitions, higher_is_better)."""
+    """figure name → (median over the repetitions, better)."""
     d = {}
     for r in runs:
         for k, v, hb in figures(r):
@@ -75,12 +85,13 @@ def main():
             if k not in fn or vo == 0:
                 continue
             r = fn[k][0] / vo
-            gain = r if hb else 1.0 / r
             flag = ""
-            if gain < 1.0 - a.threshold:
-                flag, worse = "  SLOWER", worse + 1
-            elif gain > 1.0 + a.threshold:
-                flag = "  faster"
+            if hb != 0:
+                gain = r if hb > 0 else 1.0 / r
+                if gain < 1.0 - a.threshold:
+                    flag, worse = "  WORSE", worse + 1
+                elif gain > 1.0 + a.threshold:
+                    flag = "  better"
             print(f"  {k:32s} {vo:12.4g} → {fn[k][0]:12.4g}  ×{r:.3f}{flag}")
     for name in sorted(set(old) - set(new)):
         print(f"{name}: only in {a.old}")

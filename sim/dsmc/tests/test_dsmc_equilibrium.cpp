@@ -5,9 +5,10 @@
 // 25 checks per run → ≈ 1% false alarm for an arbitrary seed if the blocks were independent).
 // Measured over 40 seeds each for d = 2 and 3 (n, T, P_xy, q_y only): 3 of 80 runs had a check
 // beyond 4.5σ (max 4.7σ), as many as before the cell-order layout of the particles (3 of 80,
-// max 5.5σ); 400 blocks of one seed put T within 0.0015 ± 0.0006 of 1 in every layer. The
-// false-alarm rate is ≈ 4% per seed, not 1%: the block means are slightly correlated. The seed
-// here is fixed; the d = 2 seed changed with that layout (202 gave T − 1 = −0.0067 = 4.8σ).
+// max 5.5σ); 400 blocks of one seed put T within 2.4σ of 1 (|T − 1| ≤ 0.0015) in every
+// layer. The false-alarm rate is ≈ 4% per seed, not 1%: the block means are slightly
+// correlated. The seed here is fixed; the d = 2 seed changed with that layout (202 gave
+// T − 1 = −0.0067 = 4.8σ).
 #include <gtest/gtest.h>
 
 #include "granval/sim/dsmc.hpp"
