@@ -19,20 +19,20 @@
 #include "granval/version.hpp"
 
 namespace granval::sim {
+
+// Runs of `granval validate -j 2` share the process: std::clock() would charge each run with both.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 namespace {
 
 // Layout version of the checkpoints the driver writes: kind "<method>/<version>".
 constexpr int kCheckpointVersion = 2;
 
 enum class Phase : int { warmup, test, sampling, done };
-
-// CPU time of the calling thread: a run is one thread, and runs of `granval validate -j 2`
-// share the process (std::clock() would charge each run with both).
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // A wall's tallies over `duration` as fluxes per unit area and time.
 WallFlux wall_flux(const WallTally& t, double area, double duration) {
@@ -59,7 +59,7 @@ class Driver {
   }
 
   LayerProfiles run() {
-    cpu0_ = cpu_seconds() + m_.helper_cpu_s();
+    cpu0_ = thread_cpu_seconds() + m_.helper_cpu_s();
     wall0_ = std::chrono::steady_clock::now();
     const bool resume = opt_.resume && !opt_.checkpoint_path.empty() &&
                         std::filesystem::exists(opt_.checkpoint_path);
@@ -119,7 +119,7 @@ class Driver {
   }
 
   void book_time() {
-    cpu_s_ = cpu_base_ + cpu_seconds() + m_.helper_cpu_s() - cpu0_;
+    cpu_s_ = cpu_base_ + thread_cpu_seconds() + m_.helper_cpu_s() - cpu0_;
     wall_s_ = wall_base_ + since(wall0_);
   }
 

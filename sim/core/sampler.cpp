@@ -15,11 +15,26 @@ LayerSampler::LayerSampler(int d, double h, int layers, double n_mean, std::int6
 }
 
 void LayerSampler::add_collision(double y, double weight) {
-  slot(layer_of(y), kColl) += weight;
+  const int k = layer_of(y);
+  touch(k);
+  slot(k, kColl) += weight;
+}
+
+void LayerSampler::merge_from(LayerSampler& part) {
+  if (part.layers_ != layers_ || part.h_ != h_)
+    throw std::logic_error("sampler: merge_from a sampler of another geometry");
+  for (int k = part.lo_; k <= part.hi_; ++k) {
+    double* a = &slot(k, kCount);
+    double* b = &part.slot(k, kCount);
+    for (int s = 0; s < kSlots; ++s) a[s] += b[s], b[s] = 0.0;
+    touch(k);
+  }
+  part.lo_ = 1 << 30, part.hi_ = -1;
 }
 
 void LayerSampler::add_collisional_to_layer(int k, double w, const Vec3& r, const Vec3& dp,
                                             double dE) {
+  touch(k);
   double* a = &slot(k, kCount);
   a[kCxx] += w * dp.x * r.x;
   a[kCyy] += w * dp.y * r.y;
@@ -114,6 +129,7 @@ void LayerSampler::end_block(double duration, int b, LayerProfiles& out) {
   }
   std::fill(acc_.begin(), acc_.end(), 0.0);
   snapshots_ = 0;
+  lo_ = 1 << 30, hi_ = -1;
 }
 
 }  // namespace granval::sim

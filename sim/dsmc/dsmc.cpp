@@ -14,11 +14,10 @@
 // ∫ dy/λ = h in λ̄ units). The run protocol is the shared driver's; this file is the physics.
 #include "granval/sim/dsmc.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <thread>
 #if defined(__SSE2__)
@@ -90,12 +89,6 @@ struct Moved {
   int to;
 };
 
-// A collision's sampling (Engine::book): heights of the partners, momentum given by i to j,
-// energy carried, energy lost.
-struct Booked {
-  double yi, yj, px, py, pz, dE, loss;
-};
-
 // What one pass did in one cell, merged after the pass in cell order (Engine::each_cell).
 struct CellWork {
   Rng rng;
@@ -103,14 +96,11 @@ struct CellWork {
   double diss = 0;
   std::int64_t collisions = 0;
   std::vector<Moved> moved;
-  std::vector<Booked> booked;
+  // While sampling: the cell's share of the snapshot or of the collisions' sampling, and of
+  // the diagnostics' dissipation and ⟨v⁴⟩ per layer.
+  std::unique_ptr<LayerSampler> part;
+  std::vector<double> diss_layer, v4_layer;
 };
-
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // The threads of one run's passes: run(n, f) calls f(k, thread) for k = 0 … n − 1, split into
 // one contiguous range of k per thread, the calling thread taking the first; it returns when
@@ -176,7 +166,7 @@ class CellTeam {
       }
       fn_(ctx_, t);
       std::lock_guard<std::mutex> l(m_);
-      cpu_[t] = thread_cpu_s();
+      cpu_[t] = thread_cpu_seconds();
       if (--pending_ == 0) done_.notify_one();
     }
   }
@@ -261,6 +251,12 @@ class Engine final : public RunMethod {
     dt_ = duration / static_cast<double>(n);
     smp_ = sampler;
     diag_on_ = sampler != nullptr && kind == Segment::sample;
+    if (smp_ && !work_.front().part) {
+      for (CellWork& w : work_) {
+        w.part = std::make_unique<LayerSampler>(d_, g_.h, layers_, g_.n_mean, N_);
+        w.diss_layer.assign(layers_, 0.0), w.v4_layer.assign(layers_, 0.0);
+      }
+    }
     tally_lo_ = {}, tally_hi_ = {};
     diss_total_ = 0;
     const std::int64_t s = sample_every_;
@@ -382,8 +378,7 @@ class Engine final : public RunMethod {
                    sizeof(std::int32_t) * static_cast<double>(pack_cell_.capacity()) +
                    sizeof(std::int64_t) * static_cast<double>(arrivals_.capacity());
     for (const CellWork& w : work_)
-      bytes += sizeof(Moved) * static_cast<double>(w.moved.capacity()) +
-               sizeof(Booked) * static_cast<double>(w.booked.capacity());
+      bytes += sizeof(Moved) * static_cast<double>(w.moved.capacity());
     for (const auto& v : scratch_)
       bytes += sizeof(std::int64_t) * static_cast<double>(v.capacity());
     return bytes / static_cast<double>(N_);
@@ -713,10 +708,7 @@ class Engine final : public RunMethod {
       diss_total_ += w.diss;
       collisions_ += w.collisions;
       w.lo = {}, w.hi = {}, w.diss = 0, w.collisions = 0;
-      if (smp_) {
-        for (const Booked& b : w.booked) book(b);
-      }
-      w.booked.clear();
+      if (smp_) merge_part(w);
     }
   }
 
@@ -815,10 +807,34 @@ class Engine final : public RunMethod {
       const double loss = 0.25 * (1.0 - alpha * alpha) * sg * sg;
       w.diss += loss;
       if (smp_) {
+        // Booked at the partners' own heights (i and j are exchangeable random picks, so the
+        // collision is counted at y_i; the loss is split between y_i and y_j): booking at the
+        // pair midpoint would pile collisions up at cell centres, visible as ±10% ripples
+        // when cells are wider than layers (hot side).
+        w.part->add_collision(y_[i]);
+        if (diag_on_) {
+          w.diss_layer[smp_->layer_of(y_[i])] += 0.5 * loss;
+          w.diss_layer[smp_->layer_of(y_[j])] += 0.5 * loss;
+        }
+        // Collisional transfer between the partners' heights (cells have a finite width):
+        // i gives j the momentum f σ̂ and the energy ΔE_j + loss/2, so that with the loss split
+        // as above each particle's energy change is booked where it is; the sampled P_ij and
+        // q_i include this transfer, as for MD.
         // ΔE_j = ½(v_j'² − v_j²) = f σ̂·v_j' − f²/2, v_j' = v_j + f σ̂ already stored.
         const double dEj = f * (sx * vx_[j] + sy * vy_[j] + sz * vz_[j]) - 0.5 * f * f;
-        w.booked.push_back({y_[i], y_[j], f * sx, f * sy, f * sz, dEj + 0.5 * loss, loss});
+        w.part->add_collisional(y_[i], {0.0, y_[j] - y_[i], 0.0}, {f * sx, f * sy, f * sz},
+                                dEj + 0.5 * loss);
       }
+    }
+  }
+
+  // A cell's share of the sampling into the run's sampler (after each pass, in cell order).
+  void merge_part(CellWork& w) {
+    smp_->merge_from(*w.part);
+    if (!diag_on_) return;
+    for (int l = 0; l < layers_; ++l) {
+      diss_layer_[l] += w.diss_layer[l], v4_layer_[l] += w.v4_layer[l];
+      w.diss_layer[l] = w.v4_layer[l] = 0.0;
     }
   }
 
@@ -826,35 +842,19 @@ class Engine final : public RunMethod {
   // then moves dt/2): the momentum flux through a plane during a flight is the density of the
   // flying particles, so sampling at the step boundary (after collisions) biases P_xy by
   // −(dt/2) ∂_y⟨n v_x v_y²⟩ ≈ −(dt/2) P_yy ∂_y u_x (6% at dt = 0.2 τ_min in system A; measured).
-  // A collision's sampling, booked after its pass in cell order (Booked). It is booked at the
-  // partners' own heights (i and j are exchangeable random picks, so the collision is counted at
-  // y_i; the loss is split between y_i and y_j): booking at the pair midpoint would pile
-  // collisions up at cell centres, visible as ±10% ripples when cells are wider than layers
-  // (hot side).
-  // Collisional transfer between the partners' heights (cells have a finite width): i gives j
-  // the momentum f σ̂ and the energy ΔE_j + loss/2, so that with the loss split as above each
-  // particle's energy change is booked where it is; the sampled P_ij and q_i include this
-  // transfer, as for MD.
-  void book(const Booked& b) {
-    smp_->add_collision(b.yi);
-    if (diag_on_) {
-      diss_layer_[smp_->layer_of(b.yi)] += 0.5 * b.loss;
-      diss_layer_[smp_->layer_of(b.yj)] += 0.5 * b.loss;
-    }
-    smp_->add_collisional(b.yi, {0.0, b.yj - b.yi, 0.0}, {b.px, b.py, b.pz}, b.dE);
-  }
-
   void snapshot() {
-    for (int k = 0; k < M_; ++k) {
+    team_.run(M_, [&](int k, int) {
+      CellWork& w = work_[k];
       for (std::int64_t i = base_[k], e = base_[k] + n_[k]; i < e; ++i) {
         const Vec3 v{vx_[i], vy_[i], vz_[i]};
-        smp_->add(y_[i], v);
+        w.part->add(y_[i], v);
         if (diag_on_) {
           const double v2 = norm2(v);
-          v4_layer_[smp_->layer_of(y_[i])] += v2 * v2;
+          w.v4_layer[smp_->layer_of(y_[i])] += v2 * v2;
         }
       }
-    }
+    });
+    for (CellWork& w : work_) merge_part(w);
     smp_->end_snapshot();
     if (diag_on_) ++snapshots_in_block_;
   }

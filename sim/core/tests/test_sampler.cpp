@@ -154,3 +154,40 @@ TEST(LayerSampler, LayerOfClamps) {
   EXPECT_EQ(s.layer_of(7.5), 24);
   EXPECT_EQ(s.layer_of(0.0), 12);
 }
+
+// Shares merged with merge_from give the profiles of the same adds made directly (here exactly:
+// each layer's sums are sums of the same terms, integers in binary), clear the share, and count
+// no snapshot of their own; a share of another geometry is refused.
+TEST(LayerSampler, MergedSharesEqualDirectAdds) {
+  LayerSampler direct(3, 3.0, 3, 1.0, 4, 1.0), merged(3, 3.0, 3, 1.0, 4, 1.0);
+  LayerSampler a(3, 3.0, 3, 1.0, 4, 1.0), b(3, 3.0, 3, 1.0, 4, 1.0);
+  const double y[4] = {-1.2, -0.9, 0.3, 1.4};
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 v{double(i), 1.0 - i, 2.0};
+    direct.add(y[i], v);
+    (i < 2 ? a : b).add(y[i], v);
+  }
+  direct.end_snapshot();
+  direct.add_collision(-1.0);
+  direct.add_collisional(-1.2, {0, 2.5, 0}, {1.0, 0, 0}, 2.0);
+  a.add_collision(-1.0);
+  b.add_collisional(-1.2, {0, 2.5, 0}, {1.0, 0, 0}, 2.0);
+  merged.merge_from(a);
+  merged.merge_from(b);
+  merged.end_snapshot();
+  LayerProfiles p, q;
+  p.resize(1, 3), q.resize(1, 3);
+  direct.end_block(1.0, 0, p);
+  merged.end_block(1.0, 0, q);
+  EXPECT_EQ(p.data, q.data);
+  EXPECT_EQ(a.snapshots(), 0);
+  LayerSampler again(3, 3.0, 3, 1.0, 4, 1.0);
+  again.merge_from(a);  // a was cleared by the merge: nothing to add
+  again.add(0.0, {0, 0, 0});
+  again.end_snapshot();
+  again.end_block(1.0, 0, q);
+  EXPECT_EQ(q.at(Field::n_particles, 0, 0), 0.0);
+  EXPECT_EQ(q.at(Field::n_particles, 0, 1), 1.0);
+  LayerSampler other(3, 3.0, 5, 1.0, 4, 1.0);
+  EXPECT_THROW(merged.merge_from(other), std::logic_error);
+}

@@ -55,6 +55,10 @@ struct MethodSetup {
 // the initial state once (theory::couette_state for sampling.start = "theory").
 MethodSetup method_setup(std::string name, const cases::Case& c, double sigma, std::int64_t N);
 
+// CPU time of the calling thread (the driver charges a run with its thread's, plus the
+// method's helper threads', RunMethod::helper_cpu_s).
+double thread_cpu_seconds();
+
 // The physics of one method. The driver calls start_fresh() or load() once, then advance()
 // segment after segment; boundary() at every boundary of its loop (after a warm-up segment, a
 // whole test block, a sampling block), where it may then call save().

@@ -29,7 +29,9 @@ class LayerSampler {
   // One snapshot: call add() for every particle, then end_snapshot().
   void add(double y, const Vec3& v) {
     const double v2 = norm2(v);
-    double* a = &slot(layer_of(y), kCount);
+    const int k = layer_of(y);
+    touch(k);
+    double* a = &slot(k, kCount);
     a[kCount] += 1.0;
     a[kVx] += v.x;
     a[kVy] += v.y;
@@ -66,6 +68,12 @@ class LayerSampler {
 
   std::int64_t snapshots() const { return snapshots_; }
 
+  // Adds the sums of `part` (a sampler of the same geometry that collected a share of the
+  // particles or collisions, e.g. one collision cell's on another thread) and clears them; its
+  // snapshots are not counted (the share belongs to this sampler's current snapshot). Merging
+  // the shares in a fixed order gives sums that do not depend on which thread filled which.
+  void merge_from(LayerSampler& part);
+
   // Raw accumulator state, for checkpoints.
   std::vector<double>& raw() { return acc_; }
   std::int64_t& raw_snapshots() { return snapshots_; }
@@ -75,6 +83,10 @@ class LayerSampler {
                     kColl, kCxx, kCyy, kCzz, kCxy, kCxz, kCyz, kQcx, kQcy, kQcz, kSlots };
   double& slot(int layer, Slot s) { return acc_[static_cast<std::size_t>(layer) * kSlots + s]; }
   void add_collisional_to_layer(int layer, double w, const Vec3& r12, const Vec3& dp, double dE);
+  void touch(int k) {
+    if (k < lo_) lo_ = k;
+    if (k > hi_) hi_ = k;
+  }
 
   int d_;
   double h_;
@@ -85,6 +97,7 @@ class LayerSampler {
   double m_;
   std::int64_t snapshots_ = 0;
   std::vector<double> acc_;
+  int lo_ = 1 << 30, hi_ = -1;  // the layers added to since the last merge_from (as a part)
 };
 
 }  // namespace granval::sim
