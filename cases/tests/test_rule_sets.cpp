@@ -19,9 +19,13 @@ namespace {
 
 const std::string kDir = std::string(GRANVAL_SOURCE_DIR) + "/cases";
 
-// A scratch case library with one rule set, "grad_test".
+// A scratch case library with one rule set, "grad_test", in a directory of the running test's
+// own: ctest runs the tests of this file as parallel processes, and one of them adds a set file
+// (a shared directory let another read it, or read grad_test.toml while it was rewritten).
 std::string scratch_library() {
-  const fs::path dir = fs::path(testing::TempDir()) / "granval_rule_sets";
+  const fs::path dir = fs::path(testing::TempDir()) /
+                       ("granval_rule_sets_" +
+                        std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::create_directories(dir / "rules");
   std::ofstream(dir / "rules" / "grad_test.toml") << R"(description = "test set"
 [defaults]
