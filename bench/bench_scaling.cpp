@@ -73,21 +73,15 @@ void BM_EdmdScaling(benchmark::State& st) {
          static_cast<double>(sys->bytes()) / static_cast<double>(N));
 }
 
+// N = 10⁴, 3×10⁴, …, 10⁶ for both.
+void sizes(benchmark::internal::Benchmark* b) {
+  for (const std::int64_t N : {10000, 30000, 100000, 300000, 1000000}) b->Arg(N);
+  b->Unit(benchmark::kMillisecond)->MinTime(3.0);
+}
+
 }  // namespace
 
-BENCHMARK(BM_DsmcScaling)
-    ->RangeMultiplier(10)
-    ->Range(10000, 1000000)
-    ->Arg(30000)
-    ->Arg(300000)
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3.0);
-BENCHMARK(BM_EdmdScaling)
-    ->RangeMultiplier(10)
-    ->Range(10000, 1000000)
-    ->Arg(30000)
-    ->Arg(300000)
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3.0);
+BENCHMARK(BM_DsmcScaling)->Apply(sizes);
+BENCHMARK(BM_EdmdScaling)->Apply(sizes);
 
 BENCHMARK_MAIN();

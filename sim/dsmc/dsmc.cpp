@@ -298,14 +298,13 @@ class Engine final : public RunMethod {
   }
 
   // At a boundary the cells are re-binned from the positions, and the per-block accumulators
-  // and tallies are empty: the particles, the clock, the counters, the RNG and the diagnostics
-  // of the blocks so far are the whole state.
+  // and tallies are empty: the particles, the clock, the counters (the step number moves/N
+  // seeds the random streams) and the diagnostics of the blocks so far are the whole state.
   void save(Checkpoint& k) override {
     k.f64["y"] = live(y_), k.f64["vx"] = live(vx_), k.f64["vy"] = live(vy_),
     k.f64["vz"] = live(vz_);
     k.put("t", t_);
     k.put_int("collisions", collisions_), k.put_int("moves", moves_);
-    k.put_rng("rng", rng_.state());
     k.f64["diag_dissipation"] = diag_.dissipation, k.f64["diag_V4"] = diag_.V4;
     k.f64["diag_t_start"] = diag_.t_start, k.f64["diag_t_end"] = diag_.t_end;
   }
@@ -323,7 +322,6 @@ class Engine final : public RunMethod {
     require_in(std::vector<double>{t_}, 0.0, std::numeric_limits<double>::max(), "t");
     require_in(std::vector<std::int64_t>{collisions_, moves_}, std::int64_t{0},
                std::numeric_limits<std::int64_t>::max(), "collisions, moves");
-    rng_.set_state(k.get_rng("rng"));
     diag_.dissipation = k.array("diag_dissipation"), diag_.V4 = k.array("diag_V4");
     diag_.t_start = k.array("diag_t_start"), diag_.t_end = k.array("diag_t_end");
     require_finite(diag_.dissipation, "diag_dissipation"), require_finite(diag_.V4, "diag_V4");
@@ -371,11 +369,10 @@ class Engine final : public RunMethod {
   std::int64_t moves() const { return moves_; }
   std::int64_t collisions() const { return collisions_; }
   int cells() const { return M_; }
-  // Storage per particle: y, v_x, v_y, v_z in slots with the cells' spare room, the pack's
-  // buffers (idle between packs) and the scratch lists; a step touches only the first.
+  // Storage per particle: y, v_x, v_y, v_z in slots with the cells' spare room, and the
+  // scratch lists.
   double bytes_per_particle() const {
-    double bytes = sizeof(double) * static_cast<double>(4 * (y_.capacity() + by_.capacity())) +
-                   sizeof(std::int32_t) * static_cast<double>(pack_cell_.capacity()) +
+    double bytes = sizeof(double) * static_cast<double>(4 * y_.capacity()) +
                    sizeof(std::int64_t) * static_cast<double>(arrivals_.capacity());
     for (const CellWork& w : work_)
       bytes += sizeof(Moved) * static_cast<double>(w.moved.capacity());
@@ -389,18 +386,18 @@ class Engine final : public RunMethod {
   // Fresh start: uniform density; Maxwellian velocities about the linear interpolation of the
   // wall temperatures and velocities (homogeneous: T = 1, u = 0 exactly).
   void init_particles() {
-    rng_.reseed(seed_);
+    Rng rng(seed_);  // the steps draw from per-cell streams (each_cell)
     resize_particles();
     const InitialState& start = *setup_.start;
     Vec3 mom{};
     for (std::int64_t i = 0; i < N_; ++i) {
-      const double yy = start.draw_y(rng_);
+      const double yy = start.draw_y(rng);
       const double u = start.u(yy);
       const double s = std::sqrt(start.T(yy));
       y_[i] = yy;
-      vx_[i] = u + s * rng_.normal();
-      vy_[i] = s * rng_.normal();
-      vz_[i] = d_ == 3 ? s * rng_.normal() : 0.0;
+      vx_[i] = u + s * rng.normal();
+      vy_[i] = s * rng.normal();
+      vz_[i] = d_ == 3 ? s * rng.normal() : 0.0;
       mom += Vec3{vx_[i], vy_[i], vz_[i]};
     }
     if (!g_.walls) {  // zero total momentum (conserved without walls), then T = 1 exactly
@@ -432,7 +429,8 @@ class Engine final : public RunMethod {
   }
 
   // Packed → contiguous slots 0 … N−1, in the same order (the re-binning's input): each
-  // cell's particles shift down over the free slots below them.
+  // cell's particles shift down over the free slots below them, in place (a copy through
+  // live() costs fresh pages at every re-binning: bench_dsmc ran 19% slower with it).
   void unpack() {
     if (!packed_) return;
     std::int64_t to = 0;
@@ -450,8 +448,7 @@ class Engine final : public RunMethod {
   // to spare. The order within a cell is the input order.
   void pack() {
     const auto n = static_cast<std::int64_t>(y_.size());
-    std::vector<std::int32_t>& cell = pack_cell_;
-    cell.resize(static_cast<std::size_t>(n));
+    std::vector<std::int32_t> cell(static_cast<std::size_t>(n));
     std::vector<std::int64_t> cnt(M_, 0);
     for (std::int64_t i = 0; i < n; ++i) ++cnt[cell[i] = cell_of(y_[i])];
     base_.assign(M_ + 1, 0);
@@ -460,18 +457,15 @@ class Engine final : public RunMethod {
           base_[k] + cnt[k] + std::max(kSlackMin, static_cast<std::int64_t>(kSlack * cnt[k]));
     n_.assign(M_, 0);
     arrivals_.assign(M_, 0);
+    // Into fresh arrays (free slots zero): keeping them between packs would save ≈ 5% of
+    // bench_dsmc's time, which re-bins every 2 time units, for twice the memory.
     const auto cap = static_cast<std::size_t>(base_[M_]);
-    for (auto* v : {&by_, &bvx_, &bvy_, &bvz_}) v->resize(cap);
+    std::vector<double> y(cap, 0.0), vx(cap, 0.0), vy(cap, 0.0), vz(cap, 0.0);
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t p = base_[cell[i]] + n_[cell[i]]++;
-      by_[p] = y_[i], bvx_[p] = vx_[i], bvy_[p] = vy_[i], bvz_[p] = vz_[i];
+      y[p] = y_[i], vx[p] = vx_[i], vy[p] = vy_[i], vz[p] = vz_[i];
     }
-    for (int k = 0; k < M_; ++k)  // free slots: defined values (checkpoints skip them)
-      for (std::int64_t p = base_[k] + n_[k]; p < base_[k + 1]; ++p)
-        by_[p] = bvx_[p] = bvy_[p] = bvz_[p] = 0.0;
-    y_.swap(by_), vx_.swap(bvx_), vy_.swap(bvy_), vz_.swap(bvz_);
-    for (auto* v : {&by_, &bvx_, &bvy_, &bvz_}) std::vector<double>().swap(*v);
-    std::vector<std::int32_t>().swap(pack_cell_);
+    y_.swap(y), vx_.swap(vx), vy_.swap(vy), vz_.swap(vz);
     packed_ = true;
   }
 
@@ -900,13 +894,10 @@ class Engine final : public RunMethod {
   MethodSetup setup_;  // the driver's facts of this run, with the initial state
   double A_ = 0, sigma_t_ = 0;
   ThermalWall wlo_, whi_;
-  Rng rng_;
   // Particles (structure of arrays). Packed: cell k holds slots base_[k] … base_[k] + n_[k] − 1
   // of base_[k] … base_[k + 1] − 1; otherwise (after a fresh start or a load, until the
   // re-binning) slots 0 … N − 1.
   std::vector<double> y_, vx_, vy_, vz_;
-  std::vector<double> by_, bvx_, bvy_, bvz_;  // the pack's output (empty between packs)
-  std::vector<std::int32_t> pack_cell_;       // the pack's cell of each particle (idem)
   bool packed_ = false;
   std::vector<std::int64_t> base_, n_;
   std::vector<CellWork> work_;                      // per cell: one pass's results
