@@ -14,12 +14,6 @@ LayerSampler::LayerSampler(int d, double h, int layers, double n_mean, std::int6
   if (particles < 1) throw std::invalid_argument("sampler: need at least one particle");
 }
 
-void LayerSampler::add_collision(double y, double weight) {
-  const int k = layer_of(y);
-  touch(k);
-  slot(k, kColl) += weight;
-}
-
 void LayerSampler::merge_from(LayerSampler& part) {
   if (part.layers_ != layers_ || part.h_ != h_)
     throw std::logic_error("sampler: merge_from a sampler of another geometry");
@@ -32,26 +26,55 @@ void LayerSampler::merge_from(LayerSampler& part) {
   part.lo_ = 1 << 30, part.hi_ = -1;
 }
 
-void LayerSampler::add_collisional_to_layer(int k, double w, const Vec3& r, const Vec3& dp,
-                                            double dE) {
-  touch(k);
-  double* a = &slot(k, kCount);
-  a[kCxx] += w * dp.x * r.x;
-  a[kCyy] += w * dp.y * r.y;
-  a[kCzz] += w * dp.z * r.z;
-  // P_xy and P_yz are the fluxes through planes y = const of x and z momentum (dp_x r_y,
-  // dp_z r_y), what the balance ∂_y P_iy = 0 of planar flow conserves. For MD, dp ∥ r12 and
-  // these equal the symmetric forms; DSMC displaces its partners along y only (r12 = (0, Δy, 0)),
-  // where symmetrising would halve them. P_xz has no flux to honour: symmetric.
-  a[kCxy] += w * dp.x * r.y;
-  a[kCxz] += w * 0.5 * (dp.x * r.z + dp.z * r.x);
-  a[kCyz] += w * dp.z * r.y;
-  a[kQcx] += w * dE * r.x;
-  a[kQcy] += w * dE * r.y;
-  a[kQcz] += w * dE * r.z;
+void LayerSampler::add(const double* y, const double* vx, const double* vy, const double* vz,
+                       std::int64_t n, double* v4) {
+  if (n <= 0) return;
+  batch_layer_.resize(static_cast<std::size_t>(n));
+  int lo = layers_, hi = -1;
+  for (std::int64_t i = 0; i < n; ++i) {
+    const int k = layer_of(y[i]);
+    batch_layer_[i] = k;
+    lo = std::min(lo, k), hi = std::max(hi, k);
+  }
+  // Per lane and layer lo … hi, the 13 snapshot sums and |v|⁴ in a row of 16.
+  constexpr std::size_t kLanes = 4, kRow = 16;
+  constexpr int kV4 = kV2Z + 1;
+  static_assert(kV4 < kRow);
+  const auto span = static_cast<std::size_t>(hi - lo + 1);
+  batch_sums_.assign(kLanes * span * kRow, 0.0);
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double x = vx[i], yy = vy[i], z = vz[i];
+    const double v2 = x * x + yy * yy + z * z;
+    const std::size_t lane = static_cast<std::size_t>(i) % kLanes;
+    double* a = &batch_sums_[(lane * span + static_cast<std::size_t>(batch_layer_[i] - lo)) * kRow];
+    a[kCount] += 1.0;
+    a[kVx] += x;
+    a[kVy] += yy;
+    a[kVz] += z;
+    a[kXX] += x * x;
+    a[kYY] += yy * yy;
+    a[kZZ] += z * z;
+    a[kXY] += x * yy;
+    a[kXZ] += x * z;
+    a[kYZ] += yy * z;
+    a[kV2X] += v2 * x;
+    a[kV2Y] += v2 * yy;
+    a[kV2Z] += v2 * z;
+    a[kV4] += v2 * v2;
+  }
+  for (int k = lo; k <= hi; ++k) {
+    double* a = &slot(k, kCount);
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const double* b = &batch_sums_[(l * span + static_cast<std::size_t>(k - lo)) * kRow];
+      for (int s = kCount; s <= kV2Z; ++s) a[s] += b[s];
+      if (v4) v4[k] += b[kV4];
+    }
+  }
+  touch(lo), touch(hi);
 }
 
-void LayerSampler::add_collisional(double y1, const Vec3& r12, const Vec3& dp, double dE) {
+// The segment from y1 to y1 + r12.y crosses layers (sampler.hpp: add_collisional).
+void LayerSampler::add_collisional_split(double y1, const Vec3& r12, const Vec3& dp, double dE) {
   const double lo = -0.5 * h_;
   const double ya = std::clamp(std::min(y1, y1 + r12.y), lo, -lo);
   const double yb = std::clamp(std::max(y1, y1 + r12.y), lo, -lo);

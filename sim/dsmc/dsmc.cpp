@@ -660,21 +660,27 @@ class Engine final : public RunMethod {
   // cell just before its particles fly (its data is then in cache once for both), and those of
   // the segment's last step by finish_step(): the same sequence as move, collide, move, …,
   // because a cell's collisions involve only its own particles, and those that changed cell
-  // join their new cell only after every cell has flown.
+  // join their new cell only after every cell has flown. A snapshot step flies each cell dt/2,
+  // samples it and flies it on dt/2 in the same pass (the second half from its own stream): a
+  // cell's sample depends on its own particles only, so this is the snapshot of all particles
+  // at mid-flight, the same trajectories as separate passes for each half and the snapshot (as
+  // fast at 2×10⁵, where the particles fit the L3 cache), with two thread hand-offs fewer.
   void step(bool snap, bool collide_first) {
-    const double tau = snap ? 0.5 * dt_ : dt_;
+    const std::uint64_t step = current_step();
     each_cell(Pass::fly, [&](int k, CellWork& w, std::vector<std::int64_t>& scratch) {
       if (collide_first) collide_cell(k, w);
-      if (snap)
-        move_cell<false>(k, tau, w, scratch);
-      else
-        move_cell<true>(k, tau, w, scratch);
+      if (!snap) {
+        move_cell<true>(k, dt_, w, scratch);
+        return;
+      }
+      move_cell<false>(k, 0.5 * dt_, w, scratch);
+      sample_cell(k, w);
+      w.rng.reseed(stream_seed(seed_, step, static_cast<std::uint64_t>(k), Pass::fly_on));
+      move_cell<true>(k, 0.5 * dt_, w, scratch);
     });
     if (snap) {
-      snapshot();
-      each_cell(Pass::fly_on, [&](int k, CellWork& w, std::vector<std::int64_t>& scratch) {
-        move_cell<true>(k, tau, w, scratch);
-      });
+      smp_->end_snapshot();
+      if (diag_on_) ++snapshots_in_block_;
     }
     settle_moved();
     moves_ += N_;
@@ -685,13 +691,14 @@ class Engine final : public RunMethod {
   }
 
   // The passes of a step and their random streams: each cell draws from its own stream, seeded
-  // by (run seed, step, cell, pass), so a pass gives the same result on any number of threads
-  // and in any order of the cells. What a pass adds up (wall tallies, dissipation, collision
+  // by (run seed, step, cell, pass; fly_on: the second half of a snapshot step's flight), so a
+  // pass gives the same result on any number of threads and in any order of the cells. What a pass adds up (wall tallies, dissipation, collision
   // counts, the collisions' sampling) is kept per cell and merged in cell order afterwards.
   enum class Pass : std::uint64_t { fly = 1, fly_on = 2, collide = 3 };
+  std::uint64_t current_step() const { return static_cast<std::uint64_t>(moves_ / N_); }
   template <class F>
   void each_cell(Pass pass, F&& f) {
-    const std::uint64_t step = static_cast<std::uint64_t>(moves_ / N_);
+    const std::uint64_t step = current_step();
     team_.run(M_, [&](int k, int thread) {
       CellWork& w = work_[k];
       w.rng.reseed(stream_seed(seed_, step, static_cast<std::uint64_t>(k), pass));
@@ -832,25 +839,14 @@ class Engine final : public RunMethod {
     }
   }
 
-  // A snapshot of the particles in the middle of a free flight (step() moves dt/2, calls this,
-  // then moves dt/2): the momentum flux through a plane during a flight is the density of the
-  // flying particles, so sampling at the step boundary (after collisions) biases P_xy by
-  // −(dt/2) ∂_y⟨n v_x v_y²⟩ ≈ −(dt/2) P_yy ∂_y u_x (6% at dt = 0.2 τ_min in system A; measured).
-  void snapshot() {
-    team_.run(M_, [&](int k, int) {
-      CellWork& w = work_[k];
-      for (std::int64_t i = base_[k], e = base_[k] + n_[k]; i < e; ++i) {
-        const Vec3 v{vx_[i], vy_[i], vz_[i]};
-        w.part->add(y_[i], v);
-        if (diag_on_) {
-          const double v2 = norm2(v);
-          w.v4_layer[smp_->layer_of(y_[i])] += v2 * v2;
-        }
-      }
-    });
-    for (CellWork& w : work_) merge_part(w);
-    smp_->end_snapshot();
-    if (diag_on_) ++snapshots_in_block_;
+  // Cell k's share of a snapshot of the particles in the middle of a free flight (step()
+  // moves dt/2, calls this, then moves dt/2): the momentum flux through a plane during a flight
+  // is the density of the flying particles, so sampling at the step boundary (after
+  // collisions) biases P_xy by −(dt/2) ∂_y⟨n v_x v_y²⟩ ≈ −(dt/2) P_yy ∂_y u_x (6% at
+  // dt = 0.2 τ_min in system A; measured).
+  void sample_cell(int k, CellWork& w) {
+    const std::int64_t s = base_[k];
+    w.part->add(&y_[s], &vx_[s], &vy_[s], &vz_[s], n_[k], diag_on_ ? w.v4_layer.data() : nullptr);
   }
 
   // Per layer: dissipation per unit volume and time; ⟨|V|⁴⟩ from the raw ⟨v⁴⟩ and the block's

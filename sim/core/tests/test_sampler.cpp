@@ -4,8 +4,10 @@
 // sampler's raw-moment expansion). Exact up to round-off (1e−12).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
+#include "granval/sim/rng.hpp"
 #include "granval/sim/sampler.hpp"
 
 using namespace granval::sim;
@@ -190,4 +192,34 @@ TEST(LayerSampler, MergedSharesEqualDirectAdds) {
   EXPECT_EQ(q.at(Field::n_particles, 0, 1), 1.0);
   LayerSampler other(3, 3.0, 5, 1.0, 4, 1.0);
   EXPECT_THROW(merged.merge_from(other), std::logic_error);
+}
+
+// add() of arrays gives the profiles of one add() per particle (equal up to the rounding of
+// a different summation order: 1e-13 relative), v⁴ per layer, and clamps like add(); as a
+// share it marks its layers for merge_from.
+TEST(LayerSampler, ArrayAddEqualsOneByOne) {
+  const int L = 5, n = 1001;
+  LayerSampler one(3, 3.0, L, 1.0, n, 1.0), arr(3, 3.0, L, 1.0, n, 1.0), run(3, 3.0, L, 1.0, n);
+  Rng rng(7);
+  std::vector<double> y(n), vx(n), vy(n), vz(n), v4(L, 0.0), v4_one(L, 0.0);
+  for (int i = 0; i < n; ++i) {
+    y[i] = 3.4 * rng.uniform() - 1.7;  // a few beyond ±h/2 = ±1.5: clamped
+    vx[i] = rng.normal() + 1.0, vy[i] = rng.normal(), vz[i] = rng.normal();
+    one.add(y[i], {vx[i], vy[i], vz[i]});
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+    v4_one[one.layer_of(y[i])] += v2 * v2;
+  }
+  arr.add(y.data(), vx.data(), vy.data(), vz.data(), n, v4.data());
+  run.merge_from(arr);  // arr is a share: its layers are merged, arr is cleared
+  one.end_snapshot(), run.end_snapshot();
+  LayerProfiles p, q;
+  p.resize(1, L), q.resize(1, L);
+  one.end_block(1.0, 0, p);
+  run.end_block(1.0, 0, q);
+  for (std::size_t f = 0; f < p.data.size(); ++f)
+    for (std::size_t i = 0; i < p.data[f].size(); ++i)
+      EXPECT_NEAR(q.data[f][i], p.data[f][i], 1e-13 * (1.0 + std::abs(p.data[f][i]))) << f;
+  for (int k = 0; k < L; ++k) EXPECT_NEAR(v4[k], v4_one[k], 1e-13 * v4_one[k]) << k;
+  EXPECT_GT(p.at(Field::n_particles, 0, 0), 0.0);
+  EXPECT_GT(p.at(Field::n_particles, 0, L - 1), 0.0);
 }

@@ -47,11 +47,21 @@ class LayerSampler {
     a[kV2Z] += v2 * v.z;
   }
   void end_snapshot() { ++snapshots_; }
+  // add() for particles i = 0 … n − 1 given as arrays; with v4, also v4[layer] += |v|⁴ for
+  // each (diagnostics). The same sums as n calls of add() up to rounding (the order of
+  // summation differs), faster when consecutive particles share a layer: add() then waits for
+  // its own previous store to each sum, here four interleaved partial sums break that chain.
+  void add(const double* y, const double* vx, const double* vy, const double* vz, std::int64_t n,
+           double* v4 = nullptr);
 
   // A binary collision at height y (pair midpoint); counts for both partners. weight: how many
   // collisions this one stands for (1 for a counted collision; an estimator that samples
   // collisions, such as LAMMPS's contact census, passes its sampling weight).
-  void add_collision(double y, double weight = 1.0);
+  void add_collision(double y, double weight = 1.0) {
+    const int k = layer_of(y);
+    touch(k);
+    slot(k, kColl) += weight;
+  }
   // MD/DEM collisional transfer: particle 1 at y1 gives momentum dp and energy dE to particle
   // 2 at y1 + r12.y (r12 = r2 − r1). Adds dp_i r12_i to P_ii, the fluxes through y-planes
   // dp_x r12_y and dp_z r12_y to P_xy and P_yz, ½(dp_x r12_z + dp_z r12_x) to P_xz, and
@@ -60,7 +70,14 @@ class LayerSampler {
   // dE is the lab-frame energy carried from 1 to 2, (ΔE2 − ΔE1)/2 for an inelastic pair (the
   // dissipated part is lost at the contact and carries no flux); end_block converts it to the
   // peculiar heat flux by subtracting u_i P^c_ij with the layer's mean velocity.
-  void add_collisional(double y1, const Vec3& r12, const Vec3& dp, double dE);
+  // Inline for the common case of both ends in one layer (DSMC books one per collision).
+  void add_collisional(double y1, const Vec3& r12, const Vec3& dp, double dE) {
+    const int k = layer_of(y1);
+    if (k == layer_of(y1 + r12.y))
+      add_collisional_to_layer(k, 1.0, r12, dp, dE);
+    else
+      add_collisional_split(y1, r12, dp, dE);
+  }
 
   // Closes the block: duration = simulated time the block covered. Writes block `b` of `out`
   // (which must have been resized) and resets the accumulators.
@@ -82,7 +99,25 @@ class LayerSampler {
   enum Slot : int { kCount, kVx, kVy, kVz, kXX, kYY, kZZ, kXY, kXZ, kYZ, kV2X, kV2Y, kV2Z,
                     kColl, kCxx, kCyy, kCzz, kCxy, kCxz, kCyz, kQcx, kQcy, kQcz, kSlots };
   double& slot(int layer, Slot s) { return acc_[static_cast<std::size_t>(layer) * kSlots + s]; }
-  void add_collisional_to_layer(int layer, double w, const Vec3& r12, const Vec3& dp, double dE);
+  void add_collisional_to_layer(int k, double w, const Vec3& r, const Vec3& dp, double dE) {
+    touch(k);
+    double* a = &slot(k, kCount);
+    a[kCxx] += w * dp.x * r.x;
+    a[kCyy] += w * dp.y * r.y;
+    a[kCzz] += w * dp.z * r.z;
+    // P_xy and P_yz are the fluxes through planes y = const of x and z momentum (dp_x r_y,
+    // dp_z r_y), what the balance ∂_y P_iy = 0 of planar flow conserves. For MD, dp ∥ r12 and
+    // these equal the symmetric forms; DSMC displaces its partners along y only
+    // (r12 = (0, Δy, 0)), where symmetrising would halve them. P_xz has no flux to honour:
+    // symmetric.
+    a[kCxy] += w * dp.x * r.y;
+    a[kCxz] += w * 0.5 * (dp.x * r.z + dp.z * r.x);
+    a[kCyz] += w * dp.z * r.y;
+    a[kQcx] += w * dE * r.x;
+    a[kQcy] += w * dE * r.y;
+    a[kQcz] += w * dE * r.z;
+  }
+  void add_collisional_split(double y1, const Vec3& r12, const Vec3& dp, double dE);
   void touch(int k) {
     if (k < lo_) lo_ = k;
     if (k > hi_) hi_ = k;
@@ -98,6 +133,8 @@ class LayerSampler {
   std::int64_t snapshots_ = 0;
   std::vector<double> acc_;
   int lo_ = 1 << 30, hi_ = -1;  // the layers added to since the last merge_from (as a part)
+  std::vector<int> batch_layer_;    // add(arrays): scratch, the layer of each particle
+  std::vector<double> batch_sums_;  // … and the interleaved partial sums
 };
 
 }  // namespace granval::sim
