@@ -30,7 +30,7 @@ cases::Case elastic_couette() {
   return c;
 }
 
-void run(benchmark::State& state, const cases::Case& c, int threads = 1) {
+void run(benchmark::State& state, const cases::Case& c, int threads = 1, bool sample = true) {
   sim::RunOptions o = sim::testkit::quiet(1, state.range(0));
   o.threads = threads;
   sim::DsmcStepper s(c, o);
@@ -38,7 +38,7 @@ void run(benchmark::State& state, const cases::Case& c, int threads = 1) {
   const auto m0 = s.moves(), c0 = s.collisions();
   const std::clock_t t0 = std::clock();
   const auto w0 = std::chrono::steady_clock::now();
-  for (auto _ : state) s.advance(2.0, true);
+  for (auto _ : state) s.advance(2.0, sample);
   const double cpu = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   const double moves = static_cast<double>(s.moves() - m0);
@@ -58,6 +58,11 @@ void BM_DsmcSystemA(benchmark::State& state) {
 void BM_DsmcElasticCouette(benchmark::State& state) {
   run(state, elastic_couette());
 }
+// The same without sampling: what compare.sh's SPARTA figure measures (its first run, the
+// equilibration, has no sampling fixes; SPARTA's sampled run is ≈ 20% slower).
+void BM_DsmcElasticCouetteUnsampled(benchmark::State& state) {
+  run(state, elastic_couette(), 1, false);
+}
 // One run on range(1) threads (RunOptions::threads): the speed-up is the ratio of
 // moves_per_wall_s at 2 and 1 threads, measured in one run on an otherwise idle machine.
 void BM_DsmcThreads(benchmark::State& state) {
@@ -72,6 +77,8 @@ BENCHMARK(BM_DsmcElasticCouette)
     ->Arg(20000)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(5.0);
+
+BENCHMARK(BM_DsmcElasticCouetteUnsampled)->Arg(200000)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 
 BENCHMARK(BM_DsmcThreads)
     ->ArgNames({"N", "threads", "systemA"})
