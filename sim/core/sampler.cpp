@@ -8,8 +8,15 @@ namespace granval::sim {
 
 LayerSampler::LayerSampler(int d, double h, int layers, double n_mean, std::int64_t particles,
                            double m)
-    : d_(d), h_(h), layers_(layers), dy_(h / layers), n_mean_(n_mean), particles_(particles),
-      m_(m), acc_(static_cast<std::size_t>(layers) * kSlots, 0.0) {
+    : d_(d),
+      h_(h),
+      layers_(layers),
+      dy_(h / layers),
+      per_dy_(layers / h),
+      n_mean_(n_mean),
+      particles_(particles),
+      m_(m),
+      acc_(static_cast<std::size_t>(layers) * kSlots, 0.0) {
   if (layers < 1) throw std::invalid_argument("sampler: need at least one layer");
   if (particles < 1) throw std::invalid_argument("sampler: need at least one particle");
 }
@@ -26,8 +33,9 @@ void LayerSampler::merge_from(LayerSampler& part) {
   part.lo_ = 1 << 30, part.hi_ = -1;
 }
 
-void LayerSampler::add(const double* y, const double* vx, const double* vy, const double* vz,
-                       std::int64_t n, double* v4) {
+template <class V>
+void LayerSampler::add(const double* y, const V* vx, const V* vy, const V* vz, std::int64_t n,
+                       double* v4) {
   if (n <= 0) return;
   batch_layer_.resize(static_cast<std::size_t>(n));
   int lo = layers_, hi = -1;
@@ -43,7 +51,7 @@ void LayerSampler::add(const double* y, const double* vx, const double* vy, cons
   const auto span = static_cast<std::size_t>(hi - lo + 1);
   batch_sums_.assign(kLanes * span * kRow, 0.0);
   for (std::int64_t i = 0; i < n; ++i) {
-    const double x = vx[i], yy = vy[i], z = vz[i];
+    const double x = vx[i], yy = vy[i], z = vz[i];  // (from float: exactly)
     const double v2 = x * x + yy * yy + z * z;
     const std::size_t lane = static_cast<std::size_t>(i) % kLanes;
     double* a = &batch_sums_[(lane * span + static_cast<std::size_t>(batch_layer_[i] - lo)) * kRow];
@@ -72,6 +80,10 @@ void LayerSampler::add(const double* y, const double* vx, const double* vy, cons
   }
   touch(lo), touch(hi);
 }
+template void LayerSampler::add(const double*, const double*, const double*, const double*,
+                                std::int64_t, double*);
+template void LayerSampler::add(const double*, const float*, const float*, const float*,
+                                std::int64_t, double*);
 
 // The segment from y1 to y1 + r12.y crosses layers (sampler.hpp: add_collisional).
 void LayerSampler::add_collisional_split(double y1, const Vec3& r12, const Vec3& dp, double dE) {

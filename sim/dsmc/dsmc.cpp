@@ -56,14 +56,16 @@ constexpr std::int64_t kSlackMin = 32;
 // y and are listed in out (ascending); returns their count. Branch-free: ~6% of the particles
 // leave their cell per step at the usual dt, too many for a predicted branch (the compiler
 // turns the scalar select back into branches, hence SSE2, which every x86-64 has).
-std::int64_t drift(double* __restrict y, const double* __restrict vy, std::int64_t s,
-                   std::int64_t e, double tau, double lo, double hi, std::int64_t* __restrict out) {
+std::int64_t drift(double* __restrict y, const float* __restrict vy, std::int64_t s, std::int64_t e,
+                   double tau, double lo, double hi, std::int64_t* __restrict out) {
   std::int64_t n = 0, i = s;
 #if defined(__SSE2__)
   const __m128d t = _mm_set1_pd(tau), l = _mm_set1_pd(lo), u = _mm_set1_pd(hi);
   for (; i + 2 <= e; i += 2) {
     const __m128d y0 = _mm_loadu_pd(y + i);
-    const __m128d y1 = _mm_add_pd(y0, _mm_mul_pd(_mm_loadu_pd(vy + i), t));
+    const __m128d v = _mm_cvtps_pd(_mm_castsi128_ps(
+        _mm_loadl_epi64(reinterpret_cast<const __m128i*>(vy + i))));  // two floats → two doubles
+    const __m128d y1 = _mm_add_pd(y0, _mm_mul_pd(v, t));
     const __m128d m = _mm_or_pd(_mm_cmplt_pd(y1, l), _mm_cmpge_pd(y1, u));
     _mm_storeu_pd(y + i, _mm_or_pd(_mm_and_pd(m, y0), _mm_andnot_pd(m, y1)));
     const int bits = _mm_movemask_pd(m);
@@ -74,7 +76,7 @@ std::int64_t drift(double* __restrict y, const double* __restrict vy, std::int64
   }
 #endif
   for (; i < e; ++i) {
-    const double yy = y[i] + vy[i] * tau;
+    const double yy = y[i] + static_cast<double>(vy[i]) * tau;
     if (yy < lo || yy >= hi)
       out[n++] = i;
     else
@@ -85,7 +87,8 @@ std::int64_t drift(double* __restrict y, const double* __restrict vy, std::int64
 
 // A particle that changed cell in a pass, on its way to cell `to`.
 struct Moved {
-  double y, vx, vy, vz;
+  double y;
+  float vx, vy, vz;
   int to;
 };
 
@@ -302,7 +305,7 @@ class Engine final : public RunMethod {
   // seeds the random streams) and the diagnostics of the blocks so far are the whole state.
   void save(Checkpoint& k) override {
     k.f64["y"] = live(y_), k.f64["vx"] = live(vx_), k.f64["vy"] = live(vy_),
-    k.f64["vz"] = live(vz_);
+    k.f64["vz"] = live(vz_);  // the velocities' floats exactly
     k.put("t", t_);
     k.put_int("collisions", collisions_), k.put_int("moves", moves_);
     k.f64["diag_dissipation"] = diag_.dissipation, k.f64["diag_V4"] = diag_.V4;
@@ -311,12 +314,17 @@ class Engine final : public RunMethod {
 
   void load(const Checkpoint& k) override {
     resize_particles();
-    y_ = k.array("y"), vx_ = k.array("vx"), vy_ = k.array("vy"), vz_ = k.array("vz");
-    if (static_cast<std::int64_t>(y_.size()) != N_ || vx_.size() != y_.size() ||
-        vy_.size() != y_.size() || vz_.size() != y_.size())
+    y_ = k.array("y");
+    const std::vector<double> vx = k.array("vx"), vy = k.array("vy"), vz = k.array("vz");
+    if (static_cast<std::int64_t>(y_.size()) != N_ || vx.size() != y_.size() ||
+        vy.size() != y_.size() || vz.size() != y_.size())
       throw CheckpointMismatch("dsmc: checkpoint particle count differs");
     require_in(y_, g_.y_lo, g_.y_hi, "y");
-    require_finite(vx_, "vx"), require_finite(vy_, "vy"), require_finite(vz_, "vz");
+    const double vmax = std::numeric_limits<float>::max();
+    require_in(vx, -vmax, vmax, "vx"), require_in(vy, -vmax, vmax, "vy");
+    require_in(vz, -vmax, vmax, "vz");
+    vx_.assign(vx.begin(), vx.end()), vy_.assign(vy.begin(), vy.end());
+    vz_.assign(vz.begin(), vz.end());
     t_ = k.get("t");
     collisions_ = k.get_int("collisions"), moves_ = k.get_int("moves");
     require_in(std::vector<double>{t_}, 0.0, std::numeric_limits<double>::max(), "t");
@@ -372,7 +380,7 @@ class Engine final : public RunMethod {
   // Storage per particle: y, v_x, v_y, v_z in slots with the cells' spare room, and the
   // scratch lists.
   double bytes_per_particle() const {
-    double bytes = sizeof(double) * static_cast<double>(4 * y_.capacity()) +
+    double bytes = static_cast<double>((sizeof(double) + 3 * sizeof(float)) * y_.capacity()) +
                    sizeof(std::int64_t) * static_cast<double>(arrivals_.capacity());
     for (const CellWork& w : work_)
       bytes += sizeof(Moved) * static_cast<double>(w.moved.capacity());
@@ -414,13 +422,15 @@ class Engine final : public RunMethod {
 
   void resize_particles() {
     const auto n = static_cast<std::size_t>(N_);
-    for (auto* v : {&y_, &vx_, &vy_, &vz_}) v->assign(n, 0.0);
+    y_.assign(n, 0.0);
+    for (auto* v : {&vx_, &vy_, &vz_}) v->assign(n, 0.0f);
     packed_ = false;
   }
 
   // The particles in slot order, without the free slots of each cell (checkpoints, re-binning).
-  std::vector<double> live(const std::vector<double>& a) const {
-    if (!packed_) return a;
+  template <class T>
+  std::vector<double> live(const std::vector<T>& a) const {
+    if (!packed_) return {a.begin(), a.end()};
     std::vector<double> out;
     out.reserve(static_cast<std::size_t>(N_));
     for (int k = 0; k < M_; ++k)
@@ -436,11 +446,12 @@ class Engine final : public RunMethod {
     std::int64_t to = 0;
     for (int k = 0; k < M_; ++k) {
       if (to != base_[k])  // std::copy to a lower, overlapping range is defined
-        for (auto* v : {&y_, &vx_, &vy_, &vz_})
-          std::copy(v->begin() + base_[k], v->begin() + base_[k] + n_[k], v->begin() + to);
+        each_array([&](auto& v) {
+          std::copy(v.begin() + base_[k], v.begin() + base_[k] + n_[k], v.begin() + to);
+        });
       to += n_[k];
     }
-    for (auto* v : {&y_, &vx_, &vy_, &vz_}) v->resize(static_cast<std::size_t>(to));
+    each_array([&](auto& v) { v.resize(static_cast<std::size_t>(to)); });
     packed_ = false;
   }
 
@@ -460,7 +471,8 @@ class Engine final : public RunMethod {
     // Into fresh arrays (free slots zero): keeping them between packs would save ≈ 5% of
     // bench_dsmc's time, which re-bins every 2 time units, for twice the memory.
     const auto cap = static_cast<std::size_t>(base_[M_]);
-    std::vector<double> y(cap, 0.0), vx(cap, 0.0), vy(cap, 0.0), vz(cap, 0.0);
+    std::vector<double> y(cap, 0.0);
+    std::vector<float> vx(cap, 0.0f), vy(cap, 0.0f), vz(cap, 0.0f);
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t p = base_[cell[i]] + n_[cell[i]]++;
       y[p] = y_[i], vx[p] = vx_[i], vy[p] = vy_[i], vz[p] = vz_[i];
@@ -760,7 +772,8 @@ class Engine final : public RunMethod {
   // when exceeded), then the collision. The test compares squares: a rejected pair (most of
   // them) costs no square root.
   void collide_pair(int k, std::int64_t i, std::int64_t j, double alpha, CellWork& w) {
-    const double gx = vx_[i] - vx_[j], gy = vy_[i] - vy_[j], gz = vz_[i] - vz_[j];
+    const double gx = double{vx_[i]} - vx_[j], gy = double{vy_[i]} - vy_[j],
+                 gz = double{vz_[i]} - vz_[j];
     const double g2 = gx * gx + gy * gy + gz * gz;
     if (g2 > gmax_[k] * gmax_[k]) gmax_[k] = std::sqrt(g2);
     const double ug = w.rng.uniform() * gmax_[k];
@@ -892,8 +905,20 @@ class Engine final : public RunMethod {
   ThermalWall wlo_, whi_;
   // Particles (structure of arrays). Packed: cell k holds slots base_[k] … base_[k] + n_[k] − 1
   // of base_[k] … base_[k + 1] − 1; otherwise (after a fresh start or a load, until the
-  // re-binning) slots 0 … N − 1.
-  std::vector<double> y_, vx_, vy_, vz_;
+  // re-binning) slots 0 … N − 1. Positions in double, velocities in float: every velocity is
+  // computed in double and rounded once when stored (relative 2⁻²⁴ ≈ 6×10⁻⁸, unbiased), so a
+  // collision conserves momentum and energy to ≈ 10⁻⁷ of the pair's instead of 10⁻¹⁶ (the
+  // sums over a run then wander by ≈ 10⁻⁷ sqrt(collisions) of one particle's: far below the
+  // noise of any sampled quantity), while a cell's velocities take half the cache (at N = 10⁶,
+  // 22 000 particles per cell: 270 kB, within L2) and a step streams 20 bytes per particle, not
+  // 32 (bench/RESULTS.md). Positions stay exact to 10⁻¹⁶: the wall and cell-edge tests, and
+  // the drift of y over 10⁵ steps, need no error analysis.
+  std::vector<double> y_;
+  std::vector<float> vx_, vy_, vz_;
+  template <class F>
+  void each_array(F&& f) {
+    f(y_), f(vx_), f(vy_), f(vz_);
+  }
   bool packed_ = false;
   std::vector<std::int64_t> base_, n_;
   std::vector<CellWork> work_;                      // per cell: one pass's results

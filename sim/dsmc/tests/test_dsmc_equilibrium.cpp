@@ -11,6 +11,9 @@
 // T − 1 = −0.0067 = 4.8σ).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "granval/sim/dsmc.hpp"
 #include "sim_testing.hpp"
 
@@ -68,4 +71,34 @@ TEST(DsmcEquilibrium, UniformMaxwellian3D) {
 
 TEST(DsmcEquilibrium, UniformMaxwellian2D) {
   check_equilibrium(2, 4000, 203);
+}
+
+// Elastic gas in a periodic box: the total kinetic energy is conserved up to the rounding of
+// the velocities, stored in float (dsmc.cpp). Each collision changes the pair's energy (≈ 3)
+// by ≈ 2⁻²⁴ of it, unbiased, so after C ≈ 1.6×10⁶ collisions (N = 10⁴, 200 time units) the
+// energy per particle has wandered by ≈ sqrt(C) 2×10⁻⁷/N ≈ 2×10⁻⁸ of itself; the bound,
+// 10⁻⁷, is five times that (measured: up to 1.2×10⁻⁸). A rounding biased by one step per
+// collision would give 2×10⁻⁵.
+// E is the energy of the snapshots, Σ_layers C (d T + u²)/2 over Σ C.
+TEST(DsmcEquilibrium, ElasticPeriodicBoxConservesEnergyToTheVelocitiesRounding) {
+  const auto c = make_case(
+      "elastic_box", {.alpha = 1.0, .T_ratio = 1.0, .h = 10.0, .walls = false},
+      {.layers = 5, .blocks = 8, .warmup_min = 0.0, .warmup_max = 0.0, .block_time = 25.0});
+  DsmcSimulator sim;
+  const LayerProfiles p = sim.run(c, quiet(11, 10000));
+  ASSERT_EQ(p.n_blocks, 8);
+  ASSERT_GT(sim.diagnostics().steps, 0);
+  std::vector<double> E;
+  for (int b = 0; b < p.n_blocks; ++b) {
+    double e = 0, C = 0;
+    for (int l = 0; l < p.n_layers; ++l) {
+      const double Cl = p.at(Field::n_particles, b, l);
+      const double u2 = std::pow(p.at(Field::ux, b, l), 2) + std::pow(p.at(Field::uy, b, l), 2) +
+                        std::pow(p.at(Field::uz, b, l), 2);
+      e += Cl * (3.0 * p.at(Field::T, b, l) + u2) / 2.0, C += Cl;
+    }
+    E.push_back(e / C);
+  }
+  EXPECT_NEAR(E.front(), 1.5, 1e-6);  // the fresh start's T = 1 (rounded to float)
+  for (double e : E) EXPECT_NEAR(e / E.front() - 1.0, 0.0, 1e-7) << e - E.front();
 }

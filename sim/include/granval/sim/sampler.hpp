@@ -17,10 +17,10 @@ class LayerSampler {
   // n_mean: mean number density that `particles` simulated particles represent in the slab.
   LayerSampler(int d, double h, int layers, double n_mean, std::int64_t particles, double m = 1.0);
 
-  // Clamped to [0, layers). Inline and without floor (a libm call without SSE4.1): this is
-  // the hot path of every snapshot.
+  // Clamped to [0, layers). Inline, without floor (a libm call without SSE4.1) and without a
+  // division: this is the hot path of every snapshot and of DSMC's collision sampling.
   int layer_of(double y) const {
-    const double x = (y + 0.5 * h_) / dy_;
+    const double x = (y + 0.5 * h_) * per_dy_;
     if (!(x >= 0.0)) return 0;
     return x < static_cast<double>(layers_) ? static_cast<int>(x) : layers_ - 1;
   }
@@ -51,7 +51,9 @@ class LayerSampler {
   // each (diagnostics). The same sums as n calls of add() up to rounding (the order of
   // summation differs), faster when consecutive particles share a layer: add() then waits for
   // its own previous store to each sum, here four interleaved partial sums break that chain.
-  void add(const double* y, const double* vx, const double* vy, const double* vz, std::int64_t n,
+  // V: double or float.
+  template <class V>
+  void add(const double* y, const V* vx, const V* vy, const V* vz, std::int64_t n,
            double* v4 = nullptr);
 
   // A binary collision at height y (pair midpoint); counts for both partners. weight: how many
@@ -127,6 +129,7 @@ class LayerSampler {
   double h_;
   int layers_;
   double dy_;
+  double per_dy_;  // layers / h
   double n_mean_;
   std::int64_t particles_;
   double m_;
