@@ -51,6 +51,12 @@ constexpr int kLutMaxBins = 1 << 22;  // … and bins in all, at most
 // 2 with 50% and at least 32.
 constexpr double kSlack = 0.5;
 constexpr std::int64_t kSlackMin = 32;
+// Up to this many particles in a cell, the two partners of a candidate pair come from one
+// random draw (Rng::two_below): the probability of each index is 1/n_c within a relative
+// n_c/2³² ≤ 2.4×10⁻⁴, ≤ 5×10⁻⁶ at the 2×10⁴ of a cell at N = 10⁶; larger cells draw each
+// partner from 64 bits (Rng::below). One draw fewer per candidate (≈ 3.8 candidates per
+// collision at the usual g_max; each draw waits on the last): +10% in system A.
+constexpr std::int64_t kPairFromOneDraw = 1 << 20;
 
 // y[i] += vy[i] tau for i in [s, e) where the result stays in [lo, hi); the others keep their
 // y and are listed in out (ascending); returns their count. Branch-free: ~6% of the particles
@@ -756,8 +762,15 @@ class Engine final : public RunMethod {
     for (std::int64_t c0 = 0; c0 < ncand; c0 += kBatch) {
       const int nb = static_cast<int>(std::min<std::int64_t>(kBatch, ncand - c0));
       for (int b = 0; b < nb; ++b) {
-        const std::int64_t ir = static_cast<std::int64_t>(w.rng.below(nc));
-        std::int64_t jr = static_cast<std::int64_t>(w.rng.below(nc - 1));
+        std::int64_t ir, jr;
+        if (nc <= kPairFromOneDraw) {
+          const auto r =
+              w.rng.two_below(static_cast<std::uint64_t>(nc), static_cast<std::uint64_t>(nc - 1));
+          ir = static_cast<std::int64_t>(r[0]), jr = static_cast<std::int64_t>(r[1]);
+        } else {
+          ir = static_cast<std::int64_t>(w.rng.below(nc));
+          jr = static_cast<std::int64_t>(w.rng.below(nc - 1));
+        }
         if (jr >= ir) ++jr;
         pi[b] = s + ir, pj[b] = s + jr;
         for (const std::int64_t q : {pi[b], pj[b]}) {
@@ -779,46 +792,42 @@ class Engine final : public RunMethod {
     const double ug = w.rng.uniform() * gmax_[k];
     if (ug * ug >= g2) return;
     {
-      const double g = std::sqrt(g2);
-      // σ̂ about ĝ with density ∝ ĝ·σ̂ on the hemisphere (SPEC §1).
-      double sx, sy, sz, cth;
-      const double gxn = gx / g, gyn = gy / g, gzn = gz / g;
+      // SPEC §1: v1' = v1 − ½(1+α)(σ̂·g)σ̂, v2' = v2 + ½(1+α)(σ̂·g)σ̂, with σ̂ of density
+      // ∝ ĝ·σ̂ on the hemisphere ĝ·σ̂ > 0; (px, py, pz) = ½(1+α)(σ̂·g)σ̂, sg2 = (σ̂·g)².
+      double px, py, pz, sg2;
       if (d_ == 3) {
-        // cos θ = sqrt(U), azimuth uniform; orthonormal basis ⊥ ĝ (Duff et al. 2017).
-        const double u = w.rng.uniform();
-        cth = std::sqrt(u);
-        const double sth = std::sqrt(1.0 - u);
-        // Uniform azimuth without sin/cos: a uniform point in the unit disk, angle doubled.
+        // n̂ = ĝ − 2(ĝ·σ̂)σ̂, the elastic scattering direction, is uniform on the sphere exactly
+        // when σ̂ has the density above (cos θ = ĝ·σ̂ = sqrt(U) gives ĝ·n̂ = 1 − 2U: isotropic
+        // hard-sphere scattering). So draw n̂ (Marsaglia 1972: a uniform point in the unit
+        // disk) and use w = g − |g| n̂ = 2|g|(ĝ·σ̂)σ̂ = 2(σ̂·g)σ̂ and |w|² = 2(g² − |g| n̂·g)
+        // = 4(σ̂·g)²: two square roots and no division per collision, where drawing σ̂ about
+        // ĝ took three roots and six divisions (the divider bound the collision's cost).
         double a1, a2, r2;
         do {
           a1 = 2.0 * w.rng.uniform() - 1.0;
           a2 = 2.0 * w.rng.uniform() - 1.0;
           r2 = a1 * a1 + a2 * a2;
-        } while (r2 > 1.0 || r2 == 0.0);
-        const double cp = (a1 * a1 - a2 * a2) / r2, sp = 2.0 * a1 * a2 / r2;
-        const double sign = std::copysign(1.0, gzn);
-        const double a = -1.0 / (sign + gzn), b = gxn * gyn * a;
-        const double e1x = 1.0 + sign * gxn * gxn * a, e1y = sign * b, e1z = -sign * gxn;
-        const double e2x = b, e2y = sign + gyn * gyn * a, e2z = -gyn;
-        sx = cth * gxn + sth * (cp * e1x + sp * e2x);
-        sy = cth * gyn + sth * (cp * e1y + sp * e2y);
-        sz = cth * gzn + sth * (cp * e1z + sp * e2z);
+        } while (r2 > 1.0);
+        const double s = 2.0 * std::sqrt(1.0 - r2);
+        const double nx = a1 * s, ny = a2 * s, nz = 1.0 - 2.0 * r2;
+        const double g = std::sqrt(g2);
+        const double c = 0.25 * (1.0 + alpha);
+        px = c * (gx - g * nx), py = c * (gy - g * ny), pz = c * (gz - g * nz);
+        sg2 = 0.5 * (g2 - g * (nx * gx + ny * gy + nz * gz));
       } else {
-        // sin θ = 2U − 1 (uniform impact parameter), σ̂ = cos θ ĝ + sin θ ĝ⊥.
+        // sin θ = 2U − 1 (uniform impact parameter), σ̂ = cos θ ĝ + sin θ ĝ⊥ with
+        // ĝ⊥ = (−ĝ_y, ĝ_x); (σ̂·g)σ̂ = cos θ (cos θ g + sin θ g⊥) needs no |g|.
         const double sth = 2.0 * w.rng.uniform() - 1.0;
-        cth = std::sqrt(1.0 - sth * sth);
-        sx = cth * gxn - sth * gyn;
-        sy = cth * gyn + sth * gxn;
-        sz = 0.0;
+        const double cth = std::sqrt(1.0 - sth * sth);
+        const double c = 0.5 * (1.0 + alpha) * cth;
+        px = c * (cth * gx - sth * gy), py = c * (cth * gy + sth * gx), pz = 0.0;
+        sg2 = g2 * cth * cth;
       }
-      // SPEC §1: v1' = v1 − ½(1+α)(σ̂·g)σ̂, v2' = v2 + ½(1+α)(σ̂·g)σ̂, σ̂·g = |g| cos θ > 0.
-      const double sg = g * cth;
-      const double f = 0.5 * (1.0 + alpha) * sg;
-      vx_[i] -= f * sx, vy_[i] -= f * sy, vz_[i] -= f * sz;
-      vx_[j] += f * sx, vy_[j] += f * sy, vz_[j] += f * sz;
+      vx_[i] -= px, vy_[i] -= py, vz_[i] -= pz;
+      vx_[j] += px, vy_[j] += py, vz_[j] += pz;
       ++w.collisions;
       // Energy lost: (m/4)(1 − α²)(σ̂·g)² (m = 1).
-      const double loss = 0.25 * (1.0 - alpha * alpha) * sg * sg;
+      const double loss = 0.25 * (1.0 - alpha * alpha) * sg2;
       w.diss += loss;
       if (smp_) {
         // Booked at the partners' own heights (i and j are exchangeable random picks, so the
@@ -831,13 +840,13 @@ class Engine final : public RunMethod {
           w.diss_layer[smp_->layer_of(y_[j])] += 0.5 * loss;
         }
         // Collisional transfer between the partners' heights (cells have a finite width):
-        // i gives j the momentum f σ̂ and the energy ΔE_j + loss/2, so that with the loss split
+        // i gives j the momentum p and the energy ΔE_j + loss/2, so that with the loss split
         // as above each particle's energy change is booked where it is; the sampled P_ij and
         // q_i include this transfer, as for MD.
-        // ΔE_j = ½(v_j'² − v_j²) = f σ̂·v_j' − f²/2, v_j' = v_j + f σ̂ already stored.
-        const double dEj = f * (sx * vx_[j] + sy * vy_[j] + sz * vz_[j]) - 0.5 * f * f;
-        w.part->add_collisional(y_[i], {0.0, y_[j] - y_[i], 0.0}, {f * sx, f * sy, f * sz},
-                                dEj + 0.5 * loss);
+        // ΔE_j = ½(v_j'² − v_j²) = p·v_j' − p²/2, v_j' = v_j + p already stored.
+        const double dEj =
+            px * vx_[j] + py * vy_[j] + pz * vz_[j] - 0.5 * (px * px + py * py + pz * pz);
+        w.part->add_collisional(y_[i], {0.0, y_[j] - y_[i], 0.0}, {px, py, pz}, dEj + 0.5 * loss);
       }
     }
   }

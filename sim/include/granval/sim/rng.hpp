@@ -49,6 +49,12 @@ class Rng {
     __extension__ using u128 = unsigned __int128;
     return static_cast<std::uint64_t>((static_cast<u128>(next()) * n) >> 64);
   }
+  // Uniform integers in [0, n) and [0, m) from the two 32-bit halves of one draw, n, m ≤ 2³²
+  // (multiply-shift: each value's probability within a relative n/2³² of 1/n).
+  std::array<std::uint64_t, 2> two_below(std::uint64_t n, std::uint64_t m) {
+    const std::uint64_t r = next();
+    return {((r & 0xffffffffu) * n) >> 32, ((r >> 32) * m) >> 32};
+  }
   // Standard normal deviate (Box–Muller; the second deviate is cached).
   double normal() {
     if (st_.has_cached) {
