@@ -130,11 +130,16 @@ class Harness {
   // move into the report.
   ValidationReport judge(Plan& plan) const;
 
+  // One run of a plan, the body of execute(): simulate (or reuse, by the mode) and measure it,
+  // storing runs_dir/<key>.h5 and .measured.json (each written to a temporary name and
+  // renamed); a failure is recorded in r.error, never thrown. Also the run driver of
+  // `granval run-planned` and of the ranks of `validate --mpi` (run_plan.hpp).
+  void execute_one(RunRecord& r) const;
+
   std::string stored_profiles(const RunRecord& r) const;     // runs_dir/<key>.h5
   std::string stored_measurement(const RunRecord& r) const;  // runs_dir/<key>.measured.json
 
  private:
-  void execute_one(RunRecord& r) const;
   HarnessOptions o_;
 };
 
