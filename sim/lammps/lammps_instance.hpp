@@ -4,12 +4,15 @@
 // This header includes LAMMPS headers: include it only from sim/lammps/*.cpp (DESIGN pitfall).
 #pragma once
 
+#include <mpi.h>
+
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "fix_wall_thermal.hpp"
 #include "lammps.h"
+#define LAMMPS_LIB_MPI  // lammps_open with a communicator
 #include "library.h"
 #include "modify.h"
 
@@ -22,13 +25,18 @@ inline std::string num(double x) {
   return buf;
 }
 
-// LAMMPS is opened without MPI arguments (lammps_open_no_mpi initialises MPI once if needed).
+// Every LAMMPS run is serial, on MPI_COMM_SELF: under `mpirun … granval validate --mpi` each
+// rank runs whole runs of its own (the thermal-wall fix assumes one rank), never one run over
+// MPI_COMM_WORLD (lammps_open_no_mpi's communicator, on which every rank would have to join the
+// run). lammps_mpi_init initialises MPI if nobody has (a plain granval process; under --mpi
+// granval has, with MPI_THREAD_MULTIPLE).
 class Instance {
  public:
   Instance() {
     const char* args[] = {"granval", "-log", "none", "-screen", "none", "-nocite"};
     int argc = static_cast<int>(std::size(args));
-    void* h = lammps_open_no_mpi(argc, const_cast<char**>(args), nullptr);
+    lammps_mpi_init();
+    void* h = lammps_open(argc, const_cast<char**>(args), MPI_COMM_SELF, nullptr);
     if (h == nullptr) throw std::runtime_error("lammps: could not create a LAMMPS instance");
     lmp_ = static_cast<LAMMPS_NS::LAMMPS*>(h);
     register_styles(lmp_);

@@ -375,7 +375,7 @@ class LammpsSimulator final : public Simulator {
   bool one_run_at_a_time() const override { return true; }
   LayerProfiles run(const cases::Case& c, const RunOptions& opt) override {
     const cases::Case k = with_particles(c, opt, &cases::Case::lammps);
-    // One LAMMPS run at a time in a process: lammps_open_no_mpi initialises MPI on first use
+    // One LAMMPS run at a time in a process: lammps_mpi_init initialises MPI on first use
     // (two threads doing it abort the process: "MPI_Init … more than once") and the MPI
     // library is not initialised for concurrent calls. Other methods still run alongside.
     static std::mutex one_at_a_time;
