@@ -5,6 +5,15 @@ file(GLOB cli_srcs CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(granval ${cli_srcs})
 target_link_libraries(granval PRIVATE granval_validation CLI11::CLI11 nlohmann_json::nlohmann_json
                       fmt::fmt granval_options)
+# validate --mpi (src/cli/mpi_sweep.cpp): optional; without MPI the flag is an error (exit 2).
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  target_link_libraries(granval PRIVATE MPI::MPI_C)
+  target_compile_definitions(granval PRIVATE GRANVAL_HAVE_MPI=1 OMPI_SKIP_MPICXX=1)
+  message(STATUS "granval: validate --mpi with MPI ${MPI_C_VERSION} (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "granval: MPI not found: validate --mpi is not available")
+endif()
 
 # The README's example commands (validation/tests/readme): label validation; the validate
 # example judges the stored runs of the ci fixtures it needs.

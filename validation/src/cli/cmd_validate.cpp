@@ -4,14 +4,14 @@
 
 #include <chrono>
 #include <cmath>
-#include <map>
-#include <sstream>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
-#include "commands.hpp"
 #include "granval/validation/baselines.hpp"
 #include "granval/validation/ctest_plan.hpp"
 #include "granval/validation/harness.hpp"
@@ -20,29 +20,14 @@
 #include "granval/validation/theory_checks.hpp"
 #include "granval/validation/trade_model.hpp"
 #include "granval/version.hpp"
+#include "mpi_sweep.hpp"
+#include "validate_cli.hpp"
 
 namespace granval::cli {
-namespace {
 
 namespace fs = std::filesystem;
 namespace gv = granval::validation;
 
-struct Options {
-  std::string preset = "default";
-  std::string cases_glob, method, library, baselines, runs, out, rules;
-  int jobs = 1;
-  bool json = false, reuse = false, reuse_only = false, simulate_only = false;
-  bool no_theory = false, theory_only = false, no_figures = false, no_report = false;
-  bool check_power = false;
-  std::string budget;  // --budget 20m
-  bool force = false;
-  std::string seed = "1";
-  // list-tests
-  std::string granval, label = "validation", output;
-};
-
-// The case library: --library, else cases/ found upward from the working directory, else from
-// the executable (build/bin/granval → ../../cases).
 std::string find_library(const std::string& given) {
   if (!given.empty()) {
     if (!fs::exists(fs::path(given) / "presets.toml"))
@@ -69,7 +54,6 @@ std::string now_utc() {
   return buf;
 }
 
-// The harness options of the command line; `out` is the output directory.
 gv::HarnessOptions harness_options(const Options& o, const std::string& out) {
   gv::HarnessOptions h;
   h.library = find_library(o.library);
@@ -106,10 +90,10 @@ std::string command_line(const char* sub, const Options& o) {
   if (!o.rules.empty()) c += " --rules '" + o.rules + "'";
   if (o.reuse) c += " --reuse";
   if (o.reuse_only) c += " --reuse-only";
+  if (o.mpi) c += " --mpi";
   return c;
 }
 
-// An output directory that can be written, checked before any work (issue 13).
 void prepare_dir(const std::string& dir, const char* flag) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -120,7 +104,6 @@ void prepare_dir(const std::string& dir, const char* flag) {
   fs::remove(probe, ec);
 }
 
-// Whether the glob of --rules names a rule of some planned run or sweep.
 bool any_rule_matches(const gv::Plan& plan, const std::string& glob) {
   for (const auto& r : plan.runs)
     for (const auto& rule : r.c.rules)
@@ -131,7 +114,7 @@ bool any_rule_matches(const gv::Plan& plan, const std::string& glob) {
   return false;
 }
 
-std::vector<std::string> make_figures(const std::string& lib, const std::string& out) {
+static std::vector<std::string> make_figures(const std::string& lib, const std::string& out) {
   const fs::path script = fs::path(lib).parent_path() / "validation" / "report" / "figures.py";
   if (!fs::exists(script)) return {};
   const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
@@ -172,7 +155,7 @@ void add_common(CLI::App* sub, Options& o) {
 // The plan before any run: each run's estimated CPU and its source, the ETA on -j jobs; with
 // --budget, a plan of accuracy = "rules" is fitted to it (gv::fit_budget) when its least blocks
 // fit; else the runs (and their rules) that would end after it: status 2 unless --force.
-int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
+int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o, const char* who) {
   double budget_s = 0;
   if (!o.budget.empty()) {
     try {
@@ -216,26 +199,30 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
   if (!o.force && plan.preset.accuracy_from_rules) {
     const gv::BudgetFit fit = gv::fit_budget(plan, o.jobs, budget_s);
     if (fit.fits) {
-      std::fprintf(stderr,
-                   "granval validate: --budget %s: the rules' needs take ETA %.1f min; every run "
-                   "samples its least blocks (ETA %.1f min) and, of the rest its needs ask, at most "
-                   "%.0f CPU-s: ETA %.1f min, %.0f CPU-s. %zu runs end sampling at a CPU "
-                   "allowance, needs met or not (report.md, \"Accuracy from the rules\", says "
-                   "which were not):\n",
-                   o.budget.c_str(), sch.eta_s / 60, fit.least.eta_s / 60, fit.cap_s,
-                   fit.fitted.eta_s / 60, fit.fitted.cpu_s, fit.cut.size());
+      std::fprintf(
+          stderr,
+          "%s: --budget %s: the rules' needs take ETA %.1f min; every run "
+          "samples its least blocks (ETA %.1f min) and, of the rest its needs ask, at most "
+          "%.0f CPU-s: ETA %.1f min, %.0f CPU-s. %zu runs end sampling at a CPU "
+          "allowance, needs met or not (report.md, \"Accuracy from the rules\", says "
+          "which were not):\n",
+          who, o.budget.c_str(), sch.eta_s / 60, fit.least.eta_s / 60, fit.cap_s,
+          fit.fitted.eta_s / 60, fit.fitted.cpu_s, fit.cut.size());
       if (fit.cut.size() <= 30)
         for (std::size_t i : fit.cut)
           std::fprintf(stderr, "  %-32s %8.0f of %8.0f CPU-s\n", plan.runs[i].key().c_str(),
                        plan.runs[i].cpu_allowance_s, plan.runs[i].estimate_cpu_s);
       return 0;
     }
-    std::fprintf(stderr, "granval validate: even at their least blocks the runs take ETA %.1f "
-                 "min\n", fit.least.eta_s / 60);
+    std::fprintf(stderr,
+                 "%s: even at their least blocks the runs take ETA %.1f "
+                 "min\n",
+                 who, fit.least.eta_s / 60);
   }
-  std::fprintf(stderr, "granval validate: the plan exceeds --budget %s (ETA %.1f min); %zu runs "
+  std::fprintf(stderr,
+               "%s: the plan exceeds --budget %s (ETA %.1f min); %zu runs "
                "would end after it and their rules go unjudged:\n",
-               o.budget.c_str(), sch.eta_s / 60, sch.over.size());
+               who, o.budget.c_str(), sch.eta_s / 60, sch.over.size());
   for (std::size_t i : sch.over) {
     const auto& r = plan.runs[i];
     std::string ids;
@@ -243,44 +230,18 @@ int check_plan(const gv::Harness& harness, gv::Plan& plan, const Options& o) {
     std::fprintf(stderr, "  %s: %s\n", r.key().c_str(), ids.c_str());
   }
   if (o.force) {
-    std::fprintf(stderr, "granval validate: --force: running the whole plan anyway\n");
+    std::fprintf(stderr, "%s: --force: running the whole plan anyway\n", who);
     return 0;
   }
-  std::fprintf(stderr, "granval validate: exit 2 (pass --force to run anyway, or select less "
-               "with --cases/--method, or a smaller --preset)\n");
+  std::fprintf(stderr,
+               "%s: exit 2 (pass --force to run anyway, or select less "
+               "with --cases/--method, or a smaller --preset)\n",
+               who);
   return 2;
 }
 
-int validate(const Options& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (o.theory_only && o.no_theory)
-    throw UsageError("--theory-only with --no-theory judges nothing");
-  const std::string out = o.out.empty() ? "out/validate-" + o.preset : o.out;
-  gv::HarnessOptions ho = harness_options(o, out);
-  ho.with_peers = !o.simulate_only;  // a fixture stores its own run; judging needs the peers
-  ho.keep_profiles = !o.no_report;   // results.h5 carries the profiles for the figures
-  const gv::Harness harness(ho);
-  if (!o.no_report) prepare_dir(out, "--out");
-  gv::ValidationReport rep;
-  if (!o.theory_only) {
-    gv::Plan plan = harness.plan();
-    if (!o.rules.empty() && !any_rule_matches(plan, o.rules))  // before any simulation
-      throw UsageError("--rules " + o.rules + ": no rule of the selected runs matches");
-    if (ho.mode != gv::RunMode::reuse_only) prepare_dir(ho.runs_dir, "--runs");
-    if (ho.mode != gv::RunMode::reuse_only && check_plan(harness, plan, o) != 0) return 2;
-    harness.execute(plan);
-    if (o.simulate_only) {
-      int bad = 0;
-      for (const auto& r : plan.runs)
-        if (!r.error.empty())
-          ++bad, std::fprintf(stderr, "%s: %s\n", r.key().c_str(), r.error.c_str());
-      return bad ? 1 : 0;
-    }
-    rep = harness.judge(plan);
-  } else {
-    rep.preset = o.preset;
-    rep.convention = gv::kConvention;
-  }
+int finish_report(const Options& o, gv::ValidationReport& rep, const std::string& out,
+                  const std::string& library, const char* who) {
   if (!o.no_theory && o.rules.empty()) rep.theory = gv::theory_checks();
   if (!o.rules.empty()) {
     bool any = false;
@@ -288,14 +249,12 @@ int validate(const Options& o) {
     for (const auto& s : rep.sweeps) any = any || !s.verdicts.empty();
     if (!any) throw UsageError("--rules " + o.rules + ": no rule of the selected runs matches");
   }
-  rep.command = command_line("validate", o);
   rep.commit = granval::git_commit();
   rep.date = now_utc();
-  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<std::string> figs;
   if (!o.no_report) {
     gv::write_results_h5((fs::path(out) / "results.h5").string(), rep);
-    if (!o.no_figures) figs = make_figures(ho.library, out);
+    if (!o.no_figures) figs = make_figures(library, out);
     gv::write_file_atomic((fs::path(out) / "report.md").string(), gv::markdown_report(rep, figs));
   }
   const std::string table = gv::format_table(rep);
@@ -322,19 +281,78 @@ int validate(const Options& o) {
     std::fputs(table.c_str(), stdout);
   }
   if (!o.no_report)
-    std::fprintf(stderr, "granval validate: wrote %s/results.h5 and %s/report.md\n", out.c_str(),
+    std::fprintf(stderr, "%s: wrote %s/results.h5 and %s/report.md\n", who, out.c_str(),
                  out.c_str());
   int status = gv::exit_status(rep);
   if (o.check_power) {
     int vacuous = 0;
     for (const auto& p : rep.power) vacuous += p.status == gv::RulePower::Status::vacuous;
     if (vacuous > 0) {
-      std::fprintf(stderr, "granval validate: %d rule(s) cannot fail (see VACUOUS above)\n",
-                   vacuous);
+      std::fprintf(stderr, "%s: %d rule(s) cannot fail (see VACUOUS above)\n", who, vacuous);
       status = 1;
     }
   }
   return status;
+}
+
+namespace {
+
+int validate(const Options& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.theory_only && o.no_theory)
+    throw UsageError("--theory-only with --no-theory judges nothing");
+  const std::string out = o.out.empty() ? "out/validate-" + o.preset : o.out;
+  // --mpi: the ranks other than 0 only run what rank 0 hands out (mpi_sweep.hpp).
+  std::optional<MpiSweep> mpi;
+  if (o.mpi) {
+    if (o.jobs != 1)
+      throw UsageError(
+          "--mpi runs one run at a time per rank: drop -j and start one rank per "
+          "core (mpirun -np P)");
+    if (o.theory_only) throw UsageError("--mpi with --theory-only: there is nothing to spread");
+    mpi.emplace();
+    if (mpi->rank() != 0)
+      return mpi->serve([&] {
+        gv::HarnessOptions ho = harness_options(o, out);
+        ho.with_peers = !o.simulate_only;
+        ho.progress = false;
+        return ho;
+      });
+  }
+  gv::HarnessOptions ho = harness_options(o, out);
+  ho.with_peers = !o.simulate_only;  // a fixture stores its own run; judging needs the peers
+  ho.keep_profiles = !o.no_report;   // results.h5 carries the profiles for the figures
+  if (mpi) ho.progress = false;      // the hand-out prints one line per run and rank
+  const gv::Harness harness(ho);
+  if (!o.no_report) prepare_dir(out, "--out");
+  gv::ValidationReport rep;
+  if (!o.theory_only) {
+    gv::Plan plan = harness.plan();
+    if (!o.rules.empty() && !any_rule_matches(plan, o.rules))  // before any simulation
+      throw UsageError("--rules " + o.rules + ": no rule of the selected runs matches");
+    if (ho.mode != gv::RunMode::reuse_only) prepare_dir(ho.runs_dir, "--runs");
+    Options po = o;  // under --mpi the ETA and a --budget's fit are on the P ranks
+    if (mpi) po.jobs = mpi->size();
+    if (ho.mode != gv::RunMode::reuse_only && check_plan(harness, plan, po) != 0) return 2;
+    if (mpi)
+      mpi->execute(harness, plan);
+    else
+      harness.execute(plan);
+    if (o.simulate_only) {
+      int bad = 0;
+      for (const auto& r : plan.runs)
+        if (!r.error.empty())
+          ++bad, std::fprintf(stderr, "%s: %s\n", r.key().c_str(), r.error.c_str());
+      return bad ? 1 : 0;
+    }
+    rep = harness.judge(plan);
+  } else {
+    rep.preset = o.preset;
+    rep.convention = gv::kConvention;
+  }
+  rep.command = command_line("validate", o);
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return finish_report(o, rep, out, ho.library, "granval validate");
 }
 
 int baseline_update(const Options& o) {
@@ -440,6 +458,10 @@ Command add_validate(CLI::App& app) {
                   "least blocks to fit; otherwise name the rules that would go unjudged and exit 2");
   sub->add_flag("--force", o->force,
                 "with --budget: run a plan that exceeds it anyway, at the rules' full needs");
+  sub->add_flag("--mpi", o->mpi,
+                "under mpirun: rank 0 hands the runs out, largest estimated CPU first, and runs "
+                "some itself; one run at a time per rank; rank 0 judges and writes the report "
+                "(the runs directory must be on a file system every rank sees)");
   sub->add_flag("--check-power", o->check_power,
                 "exit 1 if a rule cannot fail: its band reaches half the spread of its quantity");
   return {sub, [o]() { return validate(*o); }};

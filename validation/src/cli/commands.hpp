@@ -36,6 +36,9 @@ Command add_phase(CLI::App& app);       // cmd_theory.cpp: granval phase
 Command add_run(CLI::App& app);         // cmd_run.cpp: granval run
 Command add_measure(CLI::App& app);     // cmd_measure.cpp: granval measure
 Command add_validate(CLI::App& app);    // cmd_validate.cpp: granval validate
+Command add_plan(CLI::App& app);        // cmd_plan.cpp: granval plan
+Command add_run_planned(CLI::App& app);  // cmd_plan.cpp: granval run-planned
+Command add_collect(CLI::App& app);      // cmd_plan.cpp: granval collect
 Command add_baseline(CLI::App& app);    // cmd_validate.cpp: granval baseline update
 Command add_list_tests(CLI::App& app);  // cmd_validate.cpp: granval list-tests
 Command add_vocabulary(CLI::App& app);  // cmd_vocabulary.cpp: granval vocabulary

@@ -17,8 +17,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("granval ") + GRANVAL_VERSION);
 
   std::vector<Command> commands;
-  for (auto add : {add_theory, add_phase, add_run, add_measure, add_validate, add_baseline,
-                   add_list_tests, add_vocabulary, add_tradeoff})
+  for (auto add :
+       {add_theory, add_phase, add_run, add_measure, add_validate, add_plan, add_run_planned,
+        add_collect, add_baseline, add_list_tests, add_vocabulary, add_tradeoff})
     commands.push_back(add(app));
 
   // CLI11 reports an unknown command as "A subcommand is required"; name it instead.
