@@ -27,3 +27,19 @@ set_target_properties(granval_readme_examples_test PROPERTIES RUNTIME_OUTPUT_DIR
 add_test(NAME readme.examples COMMAND granval_readme_examples_test)
 set_tests_properties(readme.examples PROPERTIES LABELS validation TIMEOUT 600 FIXTURES_REQUIRED
                      "ci.system_A.dsmc;ci.system_E.dsmc;ci.system_E.edmd")
+
+# validate --mpi on 2 ranks (tests/mpi/): only where MPI and its mpiexec are found.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_executable(granval_validation_mpi_tests tests/mpi/cli_mpi_test.cpp)
+  target_link_libraries(granval_validation_mpi_tests PRIVATE granval_validation GTest::gtest_main
+                        granval_options)
+  target_include_directories(granval_validation_mpi_tests PRIVATE tests)
+  target_compile_definitions(granval_validation_mpi_tests PRIVATE
+                             GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             GRANVAL_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                             GRANVAL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  set_target_properties(granval_validation_mpi_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                        ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(granval_validation_mpi_tests PROPERTIES LABELS validation TIMEOUT 600
+                       DISCOVERY_TIMEOUT 60)
+endif()
