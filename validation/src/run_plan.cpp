@@ -126,10 +126,10 @@ PlanFile plan_file(const Plan& plan, const HarnessOptions& o) {
     p.cpu_allowance_s = r.cpu_allowance_s;
     p.estimate_cpu_s = r.estimate_cpu_s;
     p.estimate_from = r.estimate_from;
-    if (std::isfinite(r.estimate_cpu_s))
-      f.cpu_s += r.estimate_cpu_s;
-    else
+    if (!std::isfinite(r.estimate_cpu_s))
       ++f.unknown;
+    else  // a run cut to a CPU allowance (--budget) ends there
+      f.cpu_s += r.cpu_allowance_s > 0 ? r.cpu_allowance_s : r.estimate_cpu_s;
     f.runs.push_back(std::move(p));
   }
   return f;

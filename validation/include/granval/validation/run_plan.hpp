@@ -45,7 +45,9 @@ struct PlanFile {
   // FNV-1a (64 bit) of every *.toml under the library, and of every file of the trade models,
   // with their relative paths: a plan of other case files is refused.
   std::string library_fingerprint, models_fingerprint;
-  double cpu_s = 0.0;  // the runs' estimated CPU seconds (those with an estimate)
+  // The runs' estimated CPU seconds (those with an estimate; a run cut by --budget at its
+  // allowance): what an allocation must hold.
+  double cpu_s = 0.0;
   int unknown = 0;     // runs without an estimate
   std::vector<PlannedRun> runs;
 };
