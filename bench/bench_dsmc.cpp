@@ -1,11 +1,12 @@
 // DSMC cost (results in bench/RESULTS.md, section DSMC): particle moves and collisions per
 // CPU second, measured with std::clock() around the timed loop (one core), and the storage per
-// particle. Two workloads:
+// particle. Workloads:
 //   SystemA:        SPEC §7 system A (d = 3, α = 0.9, T+/T− = 10, ΔU = 5.5, h = 15),
 //                   N = 2×10⁵, the case defaults (cells λ/3, dt = dt_per_tcoll τ_min, snapshots
 //                   every ½ τ_min: sim/dsmc/README.md);
 //   ElasticCouette: α = 1, equal walls, ΔU = 2, dt = 0.05 τ_min so that collisions are ≈ 2.4%
-//                   of moves (the SPARTA comparison workload), snapshot every 4 steps.
+//                   of moves (the SPARTA comparison workload), a snapshot every 10 steps
+//                   (½ τ_min); ElasticCouetteUnsampled: the same without sampling.
 // Each starts from the run's initial state, is advanced 20 time units untimed, then timed in
 // chunks of 2 time units (re-binning at each chunk, as a run does at each boundary).
 #include <benchmark/benchmark.h>
@@ -59,7 +60,8 @@ void BM_DsmcElasticCouette(benchmark::State& state) {
   run(state, elastic_couette());
 }
 // The same without sampling: what compare.sh's SPARTA figure measures (its first run, the
-// equilibration, has no sampling fixes; SPARTA's sampled run is ≈ 20% slower).
+// equilibration, has no sampling fixes; its sampled second run is 13–20% slower), for
+// bench/scripts/compare_dsmc_phases.sh.
 void BM_DsmcElasticCouetteUnsampled(benchmark::State& state) {
   run(state, elastic_couette(), 1, false);
 }
