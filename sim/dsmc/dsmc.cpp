@@ -427,9 +427,7 @@ class Engine final : public RunMethod {
   }
 
   void resize_particles() {
-    const auto n = static_cast<std::size_t>(N_);
-    y_.assign(n, 0.0);
-    for (auto* v : {&vx_, &vy_, &vz_}) v->assign(n, 0.0f);
+    each_array([&](auto& v) { v.assign(static_cast<std::size_t>(N_), 0); });
     packed_ = false;
   }
 
@@ -710,8 +708,9 @@ class Engine final : public RunMethod {
 
   // The passes of a step and their random streams: each cell draws from its own stream, seeded
   // by (run seed, step, cell, pass; fly_on: the second half of a snapshot step's flight), so a
-  // pass gives the same result on any number of threads and in any order of the cells. What a pass adds up (wall tallies, dissipation, collision
-  // counts, the collisions' sampling) is kept per cell and merged in cell order afterwards.
+  // pass gives the same result on any number of threads and in any order of the cells. What a
+  // pass adds up (wall tallies, dissipation, collision counts, the collisions' sampling) is
+  // kept per cell and merged in cell order afterwards.
   enum class Pass : std::uint64_t { fly = 1, fly_on = 2, collide = 3 };
   std::uint64_t current_step() const { return static_cast<std::uint64_t>(moves_ / N_); }
   template <class F>
@@ -800,8 +799,8 @@ class Engine final : public RunMethod {
         // when σ̂ has the density above (cos θ = ĝ·σ̂ = sqrt(U) gives ĝ·n̂ = 1 − 2U: isotropic
         // hard-sphere scattering). So draw n̂ (Marsaglia 1972: a uniform point in the unit
         // disk) and use w = g − |g| n̂ = 2|g|(ĝ·σ̂)σ̂ = 2(σ̂·g)σ̂ and |w|² = 2(g² − |g| n̂·g)
-        // = 4(σ̂·g)²: two square roots and no division per collision, where drawing σ̂ about
-        // ĝ took three roots and six divisions (the divider bound the collision's cost).
+        // = 4(σ̂·g)²: two square roots and no division per collision (drawing σ̂ about ĝ
+        // took three roots and six divisions).
         double a1, a2, r2;
         do {
           a1 = 2.0 * w.rng.uniform() - 1.0;
