@@ -55,19 +55,7 @@ void LayerSampler::add(const double* y, const V* vx, const V* vy, const V* vz, s
     const double v2 = x * x + yy * yy + z * z;
     const std::size_t lane = static_cast<std::size_t>(i) % kLanes;
     double* a = &batch_sums_[(lane * span + static_cast<std::size_t>(batch_layer_[i] - lo)) * kRow];
-    a[kCount] += 1.0;
-    a[kVx] += x;
-    a[kVy] += yy;
-    a[kVz] += z;
-    a[kXX] += x * x;
-    a[kYY] += yy * yy;
-    a[kZZ] += z * z;
-    a[kXY] += x * yy;
-    a[kXZ] += x * z;
-    a[kYZ] += yy * z;
-    a[kV2X] += v2 * x;
-    a[kV2Y] += v2 * yy;
-    a[kV2Z] += v2 * z;
+    add_moments(a, x, yy, z, v2);
     a[kV4] += v2 * v2;
   }
   for (int k = lo; k <= hi; ++k) {

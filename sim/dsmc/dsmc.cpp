@@ -758,11 +758,12 @@ class Engine final : public RunMethod {
     // prefetched, so that the cache misses of a batch overlap instead of queuing one by one.
     constexpr int kBatch = 16;
     std::int64_t pi[kBatch], pj[kBatch];
+    const bool one_draw = nc <= kPairFromOneDraw;
     for (std::int64_t c0 = 0; c0 < ncand; c0 += kBatch) {
       const int nb = static_cast<int>(std::min<std::int64_t>(kBatch, ncand - c0));
       for (int b = 0; b < nb; ++b) {
         std::int64_t ir, jr;
-        if (nc <= kPairFromOneDraw) {
+        if (one_draw) {
           const auto r =
               w.rng.two_below(static_cast<std::uint64_t>(nc), static_cast<std::uint64_t>(nc - 1));
           ir = static_cast<std::int64_t>(r[0]), jr = static_cast<std::int64_t>(r[1]);

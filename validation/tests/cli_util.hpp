@@ -6,10 +6,24 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 namespace cli_test {
+
+// A small text file written (a test's case library) and read back whole.
+inline void write(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+inline std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 struct CliRun {
   int status = -1;

@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,14 +18,11 @@
 
 namespace fs = std::filesystem;
 using cli_test::spawn;
+using cli_test::write;
 
 namespace {
 
 const std::string kGranval = GRANVAL_BINARY_DIR "/bin/granval";
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
 
 // Three cases of about a second each (N = 4000, 8 blocks of 10, h = 6).
 void make_library(const fs::path& lib) {

@@ -6,27 +6,19 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_util.hpp"
 #include "granval/sim/h5io.hpp"
 
 namespace scaleout_test {
 
 namespace fs = std::filesystem;
 
-inline void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
-inline std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_test::read;
+using cli_test::write;
 
 // Three cases of a fraction of a second each (N = 4000, 16 layers, 8 blocks of 10, h = 6) with a
 // profile rule and a bulk rule; preset `tiny` (fixed resolution) and `tiny_rules` (accuracy =

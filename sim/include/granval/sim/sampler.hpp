@@ -28,23 +28,9 @@ class LayerSampler {
 
   // One snapshot: call add() for every particle, then end_snapshot().
   void add(double y, const Vec3& v) {
-    const double v2 = norm2(v);
     const int k = layer_of(y);
     touch(k);
-    double* a = &slot(k, kCount);
-    a[kCount] += 1.0;
-    a[kVx] += v.x;
-    a[kVy] += v.y;
-    a[kVz] += v.z;
-    a[kXX] += v.x * v.x;
-    a[kYY] += v.y * v.y;
-    a[kZZ] += v.z * v.z;
-    a[kXY] += v.x * v.y;
-    a[kXZ] += v.x * v.z;
-    a[kYZ] += v.y * v.z;
-    a[kV2X] += v2 * v.x;
-    a[kV2Y] += v2 * v.y;
-    a[kV2Z] += v2 * v.z;
+    add_moments(&slot(k, kCount), v.x, v.y, v.z, norm2(v));
   }
   void end_snapshot() { ++snapshots_; }
   // add() for particles i = 0 … n − 1 given as arrays; with v4, also v4[layer] += |v|⁴ for
@@ -101,6 +87,22 @@ class LayerSampler {
   enum Slot : int { kCount, kVx, kVy, kVz, kXX, kYY, kZZ, kXY, kXZ, kYZ, kV2X, kV2Y, kV2Z,
                     kColl, kCxx, kCyy, kCzz, kCxy, kCxz, kCyz, kQcx, kQcy, kQcz, kSlots };
   double& slot(int layer, Slot s) { return acc_[static_cast<std::size_t>(layer) * kSlots + s]; }
+  // One particle's snapshot sums into a layer's row a (slots kCount … kV2Z); v2 = |v|².
+  static void add_moments(double* a, double x, double y, double z, double v2) {
+    a[kCount] += 1.0;
+    a[kVx] += x;
+    a[kVy] += y;
+    a[kVz] += z;
+    a[kXX] += x * x;
+    a[kYY] += y * y;
+    a[kZZ] += z * z;
+    a[kXY] += x * y;
+    a[kXZ] += x * z;
+    a[kYZ] += y * z;
+    a[kV2X] += v2 * x;
+    a[kV2Y] += v2 * y;
+    a[kV2Z] += v2 * z;
+  }
   void add_collisional_to_layer(int k, double w, const Vec3& r, const Vec3& dp, double dE) {
     touch(k);
     double* a = &slot(k, kCount);
