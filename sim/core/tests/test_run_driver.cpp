@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -337,14 +336,12 @@ class SlowToy final : public RunMethod {
   explicit SlowToy(double burn_s) : burn_s_(burn_s) {}
   void start_fresh() override { t_ = 0; }
   SegmentResult advance(double duration, Segment, LayerSampler*, const Tick& tick) override {
-    timespec t0{}, t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+    const double t0 = thread_cpu_seconds();
     volatile double x = 0;
     do {
       for (int i = 0; i < 100000; ++i) x = x + 1e-9 * i;
       tick();
-      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    } while (double(t.tv_sec - t0.tv_sec) + 1e-9 * double(t.tv_nsec - t0.tv_nsec) < burn_s_);
+    } while (thread_cpu_seconds() - t0 < burn_s_);
     t_ += duration;
     SegmentResult r;
     r.duration = duration;
@@ -376,8 +373,7 @@ TEST(Driver, CpuBudgetStopsAPassOfTheWarmUp) {
   o.max_cpu_s = 0.3;
   o.checkpoint_path = tmp_path("driver_budget.ck");
   std::filesystem::remove(o.checkpoint_path);
-  timespec t0{}, t1{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+  const double t0 = thread_cpu_seconds();
   try {
     MethodSetup s = method_setup("slow", toy_case(), 1.0, 30);
     run_driver(toy_case(), o, s, slow);
@@ -389,8 +385,7 @@ TEST(Driver, CpuBudgetStopsAPassOfTheWarmUp) {
               std::string::npos)
         << e.what();
   }
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-  EXPECT_LT(double(t1.tv_sec - t0.tv_sec) + 1e-9 * double(t1.tv_nsec - t0.tv_nsec), 1.5);
+  EXPECT_LT(thread_cpu_seconds() - t0, 1.5);
   EXPECT_EQ(slow.saves, 0);
   EXPECT_FALSE(std::filesystem::exists(o.checkpoint_path));
 }
