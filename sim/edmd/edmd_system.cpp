@@ -621,38 +621,33 @@ void EdmdSystem::q_reset() {
   }
   bucket_.assign(static_cast<std::size_t>(nb_), -1);
   cur_.clear();
-  ov_head_ = -1;
+  ov_.clear();
   for (int i = 0; i < N; ++i) q_push_overflow(i);
   q_new_window();
 }
 
 void EdmdSystem::q_push_overflow(int i) {
-  Sched& sc = s_[i];
-  sc.qprev = -1;
-  sc.qnext = ov_head_;
-  if (ov_head_ >= 0) s_[ov_head_].qprev = i;
-  ov_head_ = i;
+  s_[i].ov_pos = static_cast<int>(ov_.size());
+  ov_.push_back({s_[i].ev.t, i});
 }
 
 void EdmdSystem::q_new_window() {
-  // All pending events are in the overflow list: start the window at the earliest one and
-  // distribute them (those beyond the new window go back to the overflow list).
+  // All pending events are in the overflow: start the window at the earliest one and
+  // distribute them (those beyond the new window go back to the overflow). One sweep of the
+  // array; the links of the old overflow list were a chain of cache misses through the
+  // particles' records, 13% of the time at N = 10⁶ (bench/RESULTS.md).
   double t_min = kInf;
-  for (int j = ov_head_; j >= 0; j = s_[j].qnext) t_min = std::min(t_min, s_[j].ev.t);
+  for (const Pending& e : ov_) t_min = std::min(t_min, e.t);
   if (!(t_min < kInf)) {  // nothing finite pending: the calendar is empty; a finite event
     t0_ = now_;           // queued later goes to cur_ (slot < nb_ ≤ cur_bucket_) or to
-    cur_bucket_ = nb_;    // the overflow list, and q_top opens a new window
+    cur_bucket_ = nb_;    // the overflow, and q_top opens a new window
     return;
   }
   t0_ = t_min;
   cur_bucket_ = 0;
-  int j = ov_head_;
-  ov_head_ = -1;
-  while (j >= 0) {
-    const int next = s_[j].qnext;
-    q_insert(j);
-    j = next;
-  }
+  ov_old_.swap(ov_);
+  ov_.clear();
+  for (const Pending& e : ov_old_) q_insert(e.id);
 }
 
 inline void EdmdSystem::q_insert(int i) {
@@ -694,11 +689,10 @@ inline void EdmdSystem::q_remove(int i) {
     *link = sc.qnext;
     return;
   }
-  if (sc.qprev >= 0)
-    s_[sc.qprev].qnext = sc.qnext;
-  else
-    ov_head_ = sc.qnext;
-  if (sc.qnext >= 0) s_[sc.qnext].qprev = sc.qprev;
+  const Pending last = ov_.back();  // in the overflow: the last entry takes its place
+  ov_[sc.ov_pos] = last;
+  s_[last.id].ov_pos = sc.ov_pos;
+  ov_.pop_back();
 }
 
 inline int EdmdSystem::q_top() {
