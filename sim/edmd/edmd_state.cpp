@@ -180,7 +180,8 @@ double EdmdSystem::max_overlap() const {
 
 std::size_t EdmdSystem::bytes() const {
   return p_.size() * (sizeof(Particle) + sizeof(Cold) + sizeof(Sched) + sizeof(double)) +
-         (head_.size() + bucket_.size()) * sizeof(int) + cur_.capacity() * sizeof(Pending);
+         (head_.size() + bucket_.size() + qnext_.size() + ov_.capacity()) * sizeof(int) +
+         cur_.capacity() * sizeof(Pending);
 }
 
 }  // namespace granval::sim

@@ -620,24 +620,27 @@ void EdmdSystem::q_reset() {
     if (span > 0.0 && std::isfinite(nb_ / span)) inv_bw_ = nb_ / span;
   }
   bucket_.assign(static_cast<std::size_t>(nb_), -1);
+  qnext_.assign(static_cast<std::size_t>(N), -1);
   cur_.clear();
   ov_.clear();
+  ov_.reserve(static_cast<std::size_t>(N));  // all N are there when a window is exhausted
   for (int i = 0; i < N; ++i) q_push_overflow(i);
   q_new_window();
 }
 
 void EdmdSystem::q_push_overflow(int i) {
   s_[i].ov_pos = static_cast<int>(ov_.size());
-  ov_.push_back({s_[i].ev.t, i});
+  ov_.push_back(i);
 }
 
 void EdmdSystem::q_new_window() {
   // All pending events are in the overflow: start the window at the earliest one and
-  // distribute them (those beyond the new window go back to the overflow). One sweep of the
-  // array; the links of the old overflow list were a chain of cache misses through the
-  // particles' records, 13% of the time at N = 10⁶ (bench/RESULTS.md).
+  // distribute them (those beyond the new window stay in the overflow). Two sweeps of the
+  // array whose reads of the events' times are independent misses, which overlap; the links
+  // of the former overflow list made them a chain, 13% of the time at N = 10⁶
+  // (bench/RESULTS.md).
   double t_min = kInf;
-  for (const Pending& e : ov_) t_min = std::min(t_min, e.t);
+  for (const int i : ov_) t_min = std::min(t_min, s_[i].ev.t);
   if (!(t_min < kInf)) {  // nothing finite pending: the calendar is empty; a finite event
     t0_ = now_;           // queued later goes to cur_ (slot < nb_ ≤ cur_bucket_) or to
     cur_bucket_ = nb_;    // the overflow, and q_top opens a new window
@@ -645,9 +648,17 @@ void EdmdSystem::q_new_window() {
   }
   t0_ = t_min;
   cur_bucket_ = 0;
-  ov_old_.swap(ov_);
-  ov_.clear();
-  for (const Pending& e : ov_old_) q_insert(e.id);
+  std::size_t kept = 0;  // compacted in place, in order
+  for (std::size_t k = 0; k < ov_.size(); ++k) {
+    const int i = ov_[k];
+    if (q_slot(s_[i].ev.t) < static_cast<double>(nb_)) {
+      q_insert(i);  // into the window: a bucket or cur_, not the overflow
+    } else {
+      s_[i].ov_pos = static_cast<int>(kept);
+      ov_[kept++] = i;
+    }
+  }
+  ov_.resize(kept);
 }
 
 inline void EdmdSystem::q_insert(int i) {
@@ -662,7 +673,7 @@ inline void EdmdSystem::q_insert(int i) {
     } else {
       // Singly linked: no write to the record of the particle already there (a cache miss
       // and, whether the bucket was empty, a mispredicted branch, at almost every event).
-      s_[i].qnext = bucket_[b];
+      qnext_[i] = bucket_[b];
       bucket_[b] = i;
     }
   } else {
@@ -685,13 +696,13 @@ inline void EdmdSystem::q_remove(int i) {
     // A bucket holds about one event, and only the partner of a collision leaves one before
     // its time: finding the predecessor is cheap.
     int* link = &bucket_[b];
-    while (*link != i) link = &s_[*link].qnext;
-    *link = sc.qnext;
+    while (*link != i) link = &qnext_[*link];
+    *link = qnext_[i];
     return;
   }
-  const Pending last = ov_.back();  // in the overflow: the last entry takes its place
+  const int last = ov_.back();  // in the overflow: the last entry takes its place
   ov_[sc.ov_pos] = last;
-  s_[last.id].ov_pos = sc.ov_pos;
+  s_[last].ov_pos = sc.ov_pos;
   ov_.pop_back();
 }
 
@@ -702,19 +713,22 @@ inline int EdmdSystem::q_top() {
       if (cur_bucket_ >= nb_) return -1;  // no finite event pending
       continue;
     }
-    // Move the next bucket into cur_, and prefetch the particles of the one after it
-    // (their events come next; the handlers would otherwise wait for memory).
+    // Move the next bucket into cur_, and prefetch the records of the particles in the one
+    // after it: their events come next (~2.4 per bucket), and at N = 10⁶ each handler would
+    // start with misses to memory. The walk reads only qnext_ (4 bytes per particle);
+    // prefetching also the cells those events read, or the particles in them, bought nothing
+    // more (bench/RESULTS.md).
     int j = bucket_[++cur_bucket_];
     bucket_[cur_bucket_] = -1;
     if (cur_bucket_ + 1 < nb_) {
-      if (const int k = bucket_[cur_bucket_ + 1]; k >= 0) {
+      for (int k = bucket_[cur_bucket_ + 1]; k >= 0; k = qnext_[k]) {
         __builtin_prefetch(&s_[k]);
         __builtin_prefetch(&p_[k]);
         __builtin_prefetch(&cold_[k]);
       }
     }
     while (j >= 0) {
-      const int next = s_[j].qnext;
+      const int next = qnext_[j];
       cur_push(s_[j].ev.t, j);
       j = next;
     }

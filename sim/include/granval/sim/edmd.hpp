@@ -155,8 +155,7 @@ class EdmdSystem {
     Event ev;                            // the scheduled event
     Event cand;                          // best collision found by the last scan
     double t_face[3] = {0.0, 0.0, 0.0};  // when the current flight reaches the next cell face
-    // Calendar place: the next in the same bucket, or the index in the overflow array.
-    int qnext = -1, ov_pos = -1;
+    int ov_pos = -1;                     // index in the calendar's overflow array
   };
 
   // Handlers, one per event kind.
@@ -231,13 +230,12 @@ class EdmdSystem {
   // Event calendar (bucket queue after Paul 2007, J. Comput. Phys. 221, 615): the window
   // [t0_, t0_ + nb_·bw) is cut into nb_ buckets of width bw; a bucket is an unsorted singly
   // linked list of particles; only the current bucket's events are ordered, in a small sorted
-  // array (cur_). Events beyond the window wait unsorted in the overflow array (their times
-  // beside them: a new window reads it in one sweep, not by chasing links through the
-  // particles' records); when the window is exhausted a new one starts at the earliest pending
-  // event (q_new_window). O(1) per event. Window = kWindow × (time by which half the pending events
-  // fall due, set by q_reset at every resync), kBucketsPerEvent·N buckets: within 1% of the
-  // fewest instructions over kWindow 1–8 × 0.5–2 buckets per particle (callgrind, φ = 0.007,
-  // bench/RESULTS.md).
+  // array (cur_). Events beyond the window wait unsorted in the overflow array (a new window
+  // sweeps it, rather than chasing links through the particles' records); when the window is
+  // exhausted a new one starts at the earliest pending event (q_new_window). O(1) per event. Window
+  // = kWindow × (time by which half the pending events fall due, set by q_reset at every resync),
+  // kBucketsPerEvent·N buckets: within 1% of the fewest instructions over kWindow 1–8 × 0.5–2
+  // buckets per particle (callgrind, φ = 0.007, bench/RESULTS.md).
   static constexpr double kWindow = 4.0, kBucketsPerEvent = 1.0;
   // Where an event of time t is: bucket floor((t − t0_)/bw) if < nb_ (in cur_ if it is
   // ≤ cur_bucket_), else the overflow array. Fixed between q_reset/q_new_window, so a queued
@@ -271,10 +269,11 @@ class EdmdSystem {
     int id;
   };
   std::vector<int> bucket_;      // first particle of each bucket
+  std::vector<int> qnext_;       // the next particle in the same bucket (apart from the records:
+                                 // 4 bytes per particle, walked ahead of the events)
   std::vector<Pending> cur_;     // the current bucket, latest first
   std::vector<double> scratch_;  // q_reset's work array
-  std::vector<Pending> ov_;      // the overflow: events beyond the window, unsorted
-  std::vector<Pending> ov_old_;  // q_new_window's work array
+  std::vector<int> ov_;          // the overflow: particles whose events are beyond the window
   int cur_bucket_ = 0, nb_ = 0;
   double t0_ = 0.0, inv_bw_ = 1.0;
   EdmdCounters cnt_;
