@@ -43,6 +43,13 @@ int sh(const std::string& cmd) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+// `granval plan` of fresh(…)'s library with preset tiny into dir/P: its exit status.
+int plan_tiny(const fs::path& dir) {
+  return run_granval("plan --library " + (dir / "cases").string() + " --preset tiny --out " +
+                     (dir / "P").string())
+      .status;
+}
+
 // The number of runs of a plan (its run lines).
 int plan_runs(const fs::path& plan) {
   return static_cast<int>(nlohmann::json::parse(read(plan)).at("runs").size());
@@ -101,10 +108,7 @@ TEST(PlanCollect, RoundTripWithAccuracyFromTheRules) {
 TEST(PlanCollect, InterruptedSweepCompletesOnlyTheMissingRuns) {
   const fs::path dir = fresh("interrupted");
   const fs::path plan = dir / "P" / "plan.json", runs = dir / "P" / "runs";
-  ASSERT_EQ(run_granval("plan --library " + (dir / "cases").string() + " --preset tiny --out " +
-                        (dir / "P").string())
-                .status,
-            0);
+  ASSERT_EQ(plan_tiny(dir), 0);
   const auto entry = nlohmann::json::parse(read(plan)).at("runs");
   const auto run = [&](int i) {
     return run_granval("run-planned " + plan.string() + " --index " + std::to_string(i) +
@@ -155,10 +159,7 @@ TEST(PlanCollect, InterruptedSweepCompletesOnlyTheMissingRuns) {
 TEST(PlanCollect, BadInputIsOneLineAndStatus2) {
   const fs::path dir = fresh("bad");
   const fs::path plan = dir / "P" / "plan.json";
-  ASSERT_EQ(run_granval("plan --library " + (dir / "cases").string() + " --preset tiny --out " +
-                        (dir / "P").string())
-                .status,
-            0);
+  ASSERT_EQ(plan_tiny(dir), 0);
   const auto index = run_granval("run-planned " + plan.string() + " --index 3", true);
   EXPECT_EQ(index.status, 2);
   EXPECT_EQ(index.out, "granval: error: run-planned: --index 3: " + plan.string() +
@@ -191,9 +192,7 @@ TEST(PlanCollect, BadInputIsOneLineAndStatus2) {
 TEST(PlanCollect, SlurmArrayDryRunThenCollect) {
   const fs::path dir = fresh("slurm");
   const std::string d = (dir / "P").string();
-  ASSERT_EQ(run_granval("plan --library " + (dir / "cases").string() + " --preset tiny --out " + d)
-                .status,
-            0);
+  ASSERT_EQ(plan_tiny(dir), 0);
   const int n = plan_runs(dir / "P" / "plan.json");
   ASSERT_EQ(n, 3);
   // The array script's body for each task, as Slurm would start it.
@@ -247,9 +246,7 @@ TEST(PlanCollect, SubmitScriptAgainstAStandInSbatch) {
 TEST(PlanCollect, GnuParallelScriptRunsThePlanOnOneMachine) {
   const fs::path dir = fresh("parallel");
   const std::string d = (dir / "P").string();
-  ASSERT_EQ(run_granval("plan --library " + (dir / "cases").string() + " --preset tiny --out " + d)
-                .status,
-            0);
+  ASSERT_EQ(plan_tiny(dir), 0);
   EXPECT_EQ(sh("GRANVAL=" + kGranval + " bash " + (kScripts / "parallel.sh").string() + " " + d +
                " 2 --no-figures"),
             0);

@@ -61,4 +61,28 @@ inline pid_t spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
+// The case library of the scale-out and resume tests: three DSMC cases of a fraction of a
+// second each (N = 4000, 16 layers, 8 blocks of 10, h = 6) with a profile rule and a bulk rule;
+// preset `tiny` (fixed resolution) and `tiny_rules` (accuracy = "rules": each run's plan comes
+// from its rules, stored in plan.json).
+inline const std::vector<std::string> kRuns = {"t_1.dsmc", "t_2.dsmc", "t_3.dsmc"};
+inline void make_library(const std::filesystem::path& lib) {
+  std::filesystem::create_directories(lib);
+  write(lib / "presets.toml",
+        "[tiny]\ndescription = \"test\"\ncases = [\"t_*\"]\nmethods = [\"dsmc\"]\n"
+        "[tiny_rules]\ndescription = \"test\"\ncases = [\"t_*\"]\nmethods = [\"dsmc\"]\n"
+        "blocks = 8\naccuracy = \"rules\"\n");
+  for (int i = 1; i <= 3; ++i)
+    write(lib / ("t_" + std::to_string(i) + ".toml"),
+          "description = \"test case\"\nmethods = [\"dsmc\"]\n[physics]\nd = 3\nalpha = 0.9\n"
+          "T_ratio = 2.0\ndU = " +
+              std::to_string(i) +
+              ".0\nh = 6.0\n[sampling]\nlayers = 16\nblocks = 8\nblock_time = 10.0\n"
+              "warmup_min = 20.0\nwarmup_max = 1000.0\n[dsmc]\nN = 4000\n"
+              "[[rules]]\nquantity = \"Pyy_uniform\"\nreference = \"exact\"\nn_sigma = 3.0\n"
+              "source = \"test\"\n"
+              "[[rules]]\nquantity = \"gamma\"\nreference = \"grad\"\ntol_abs = 0.2\n"
+              "source = \"test: a wide band on gamma\"\n");
+}
+
 }  // namespace cli_test

@@ -17,28 +17,13 @@
 #include "cli_util.hpp"
 
 namespace fs = std::filesystem;
+using cli_test::make_library;
 using cli_test::spawn;
 using cli_test::write;
 
 namespace {
 
 const std::string kGranval = GRANVAL_BINARY_DIR "/bin/granval";
-
-// Three cases of about a second each (N = 4000, 8 blocks of 10, h = 6).
-void make_library(const fs::path& lib) {
-  fs::create_directories(lib);
-  write(lib / "presets.toml",
-        "[tiny]\ndescription = \"test\"\ncases = [\"t_*\"]\nmethods = [\"dsmc\"]\n");
-  for (int i = 1; i <= 3; ++i)
-    write(lib / ("t_" + std::to_string(i) + ".toml"),
-          "description = \"test case\"\nmethods = [\"dsmc\"]\n[physics]\nd = 3\nalpha = 0.9\n"
-          "T_ratio = 2.0\ndU = " +
-              std::to_string(i) +
-              ".0\nh = 6.0\n[sampling]\nlayers = 10\nblocks = 8\nblock_time = 10.0\n"
-              "warmup_min = 20.0\nwarmup_max = 1000.0\n[dsmc]\nN = 4000\n"
-              "[[rules]]\nquantity = \"Pyy_uniform\"\nreference = \"exact\"\nn_sigma = 3.0\n"
-              "source = \"test\"\n");
-}
 
 int wait_exit(pid_t pid) {
   int st = 0;

@@ -1,6 +1,6 @@
 // Test helpers of the scale-out tests (issue 16: plan / run-planned / collect, the Slurm and GNU
-// parallel scripts, validate --mpi): a library of three short DSMC cases and comparisons of
-// stored runs and reports.
+// parallel scripts, validate --mpi): comparisons of stored runs and reports (the library of
+// three short DSMC cases is cli_util.hpp's make_library).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -20,28 +20,8 @@ namespace fs = std::filesystem;
 using cli_test::read;
 using cli_test::write;
 
-// Three cases of a fraction of a second each (N = 4000, 16 layers, 8 blocks of 10, h = 6) with a
-// profile rule and a bulk rule; preset `tiny` (fixed resolution) and `tiny_rules` (accuracy =
-// "rules": each run's plan comes from its rules, stored in plan.json).
-inline const std::vector<std::string> kRuns = {"t_1.dsmc", "t_2.dsmc", "t_3.dsmc"};
-inline void make_library(const fs::path& lib) {
-  fs::create_directories(lib);
-  write(lib / "presets.toml",
-        "[tiny]\ndescription = \"test\"\ncases = [\"t_*\"]\nmethods = [\"dsmc\"]\n"
-        "[tiny_rules]\ndescription = \"test\"\ncases = [\"t_*\"]\nmethods = [\"dsmc\"]\n"
-        "blocks = 8\naccuracy = \"rules\"\n");
-  for (int i = 1; i <= 3; ++i)
-    write(lib / ("t_" + std::to_string(i) + ".toml"),
-          "description = \"test case\"\nmethods = [\"dsmc\"]\n[physics]\nd = 3\nalpha = 0.9\n"
-          "T_ratio = 2.0\ndU = " +
-              std::to_string(i) +
-              ".0\nh = 6.0\n[sampling]\nlayers = 16\nblocks = 8\nblock_time = 10.0\n"
-              "warmup_min = 20.0\nwarmup_max = 1000.0\n[dsmc]\nN = 4000\n"
-              "[[rules]]\nquantity = \"Pyy_uniform\"\nreference = \"exact\"\nn_sigma = 3.0\n"
-              "source = \"test\"\n"
-              "[[rules]]\nquantity = \"gamma\"\nreference = \"grad\"\ntol_abs = 0.2\n"
-              "source = \"test: a wide band on gamma\"\n");
-}
+using cli_test::kRuns;
+using cli_test::make_library;
 
 // A stored measurement without what depends on the machine's speed: every "cpu_s" and
 // "wall_s" (the run's cost, at the top and in "measured") removed.
