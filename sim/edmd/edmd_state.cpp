@@ -54,14 +54,20 @@ namespace {
 template <class DrawY, class TOf, class UOf>
 void insert_random(const EdmdConfig& cfg, std::int64_t N, DrawY draw_y, TOf T_of, UOf u_of,
                    Rng& rng, std::vector<Vec3>& r, std::vector<Vec3>& v) {
-  // Random sequential insertion with a σ-sized hash grid (cheap at the dilute densities this
-  // code is for; gives up above ~30% of the random-close-packing fraction).
+  // Random sequential insertion with a hash grid of cells at least σ wide, about one centre per
+  // cell: σ-sized cells would be ~75 per particle at φ = 0.007. Cheap at the dilute densities
+  // this code is for; gives up above ~30% of the random-close-packing fraction.
   const int d = cfg.d;
   const double L[3] = {cfg.Lx, cfg.Ly, d == 3 ? cfg.Lz : 1.0};
+  const double spacing = std::pow(
+      L[0] * L[1] * (d == 3 ? L[2] : 1.0) / static_cast<double>(std::max<std::int64_t>(N, 1)),
+      1.0 / d);
+  const double h = std::max(cfg.sigma, spacing);
   int n[3];
   for (int a = 0; a < 3; ++a)
-    n[a] = (a == 2 && d == 2) ? 1 : std::max(1, static_cast<int>(std::floor(L[a] / cfg.sigma)));
-  std::vector<std::vector<int>> grid(static_cast<std::size_t>(n[0]) * n[1] * n[2]);
+    n[a] = (a == 2 && d == 2) ? 1 : std::max(1, static_cast<int>(std::floor(L[a] / h)));
+  std::vector<int> head(static_cast<std::size_t>(n[0]) * n[1] * n[2], -1), next;
+  next.reserve(static_cast<std::size_t>(N));
   auto cell = [&](const Vec3& p, int a) {
     const double x = a == 0 ? p.x : a == 1 ? p.y + 0.5 * L[1] : p.z;
     return std::clamp(static_cast<int>(std::floor(x / L[a] * n[a])), 0, n[a] - 1);
@@ -73,6 +79,8 @@ void insert_random(const EdmdConfig& cfg, std::int64_t N, DrawY draw_y, TOf T_of
   };
   r.clear();
   v.clear();
+  r.reserve(static_cast<std::size_t>(N));
+  v.reserve(static_cast<std::size_t>(N));
   std::int64_t tries = 0;
   while (static_cast<std::int64_t>(r.size()) < N) {
     if (++tries > 1000 * N + 1000)
@@ -93,7 +101,8 @@ void insert_random(const EdmdConfig& cfg, std::int64_t N, DrawY draw_y, TOf T_of
             }
           }
           if (skip) continue;
-          for (int j : grid[(static_cast<std::size_t>(cc[0]) * n[1] + cc[1]) * n[2] + cc[2]]) {
+          for (int j = head[(static_cast<std::size_t>(cc[0]) * n[1] + cc[1]) * n[2] + cc[2]];
+               j >= 0; j = next[j]) {
             const Vec3 q = r[j];
             const double ddx = image(q.x - p.x, 0), ddy = image(q.y - p.y, 1),
                          ddz = d == 3 ? image(q.z - p.z, 2) : 0.0;
@@ -101,8 +110,9 @@ void insert_random(const EdmdConfig& cfg, std::int64_t N, DrawY draw_y, TOf T_of
           }
         }
     if (!ok) continue;
-    grid[(static_cast<std::size_t>(c[0]) * n[1] + c[1]) * n[2] + c[2]].push_back(
-        static_cast<int>(r.size()));
+    int& h0 = head[(static_cast<std::size_t>(c[0]) * n[1] + c[1]) * n[2] + c[2]];
+    next.push_back(h0);
+    h0 = static_cast<int>(r.size());
     r.push_back(p);
   }
   Vec3 mean;
