@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <set>
 
@@ -31,6 +32,13 @@ bool applies(const cases::Rule& r, cases::Method method, const std::string& pres
 }
 
 // |dγ/da| of Grad's solution at a (central difference; the branch is smooth there).
+// x rounded up to two significant digits (at least 1).
+std::int64_t round_up(double x) {
+  if (x <= 100) return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(x)));
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 1);
+  return std::llround(std::ceil(x / unit * (1 - 1e-12)) * unit);
+}
+
 double grad_slope(double alpha, double a, int d) {
   const double h = 1e-4;
   const theory::GradResult lo = theory::grad(alpha, a - h, d), hi = theory::grad(alpha, a + h, d);
@@ -224,28 +232,32 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
   } else if (!unmodelled.empty()) {
     why = fmt::format("N kept: no N term in the model for {}", fmt::join(unmodelled, ", "));
   } else {
-    for (const double f : {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0}) {
-      const std::int64_t N = std::max<std::int64_t>(n_min, std::llround(N0 * f));
-      if (N >= N0) break;
+    // The smallest N whose bounds meet every allowance, at least 1% of N0 and n_min, raised by
+    // steps of 25% until the case's limits (particles per layer, box sides) accept it.
+    double n_need = std::max(0.01 * static_cast<double>(N0), static_cast<double>(n_min));
+    const Need* binding = nullptr;
+    for (const Need& n : needs) {
+      const double b = bound(n, 1.0), a = allowance(n);
+      const double Nn = b <= 0 ? 0.0 : a > 0 ? b / a : std::numeric_limits<double>::infinity();
+      if (Nn > n_need) n_need = Nn, binding = &n;
+    }
+    for (double N = n_need; N < static_cast<double>(N0); N *= 1.25) {
       cases::Case trial = c;
-      cases::set_particles(trial, method, N);
+      cases::set_particles(trial, method, round_up(N));
       try {
         cases::check_case(trial);
       } catch (const cases::CaseError&) {
-        continue;  // below the case's limits (particles per layer, box sides)
-      }
-      const auto over = std::find_if(needs.begin(), needs.end(), [&](const Need& n) {
-        return bound(n, static_cast<double>(N)) > allowance(n);
-      });
-      if (over != needs.end()) {
-        why = fmt::format("N kept at {}: {} ({}) 1/N bias bound {:.2g} > {:.2g} at N = {}", N0,
-                          over->rule, cases::name(over->quantity),
-                          bound(*over, static_cast<double>(N)), allowance(*over), N);
         continue;
       }
-      p.N = N;
+      p.N = round_up(N);
       break;
     }
+    if (p.N >= N0 && binding)
+      why =
+          fmt::format("N kept at {}: {} ({}) needs N >= {:.3g} (1/N bias bound {:.2g}/N <= {:.2g})",
+                      N0, binding->rule, cases::name(binding->quantity), n_need,
+                      bound(*binding, 1.0), allowance(*binding));
+    p.N = std::min(p.N, N0);
     std::set<std::string> names;
     for (const Need& n : needs) names.insert(std::string(cases::name(n.quantity)));
     if (p.N < N0)

@@ -100,14 +100,21 @@ TEST(Needs, ParticleNumberFromTheBiasModel) {
                   {"gamma", 1.1, -0.011, {{"dsmc.N", 1, 2.5, 2.0}}}};
   std::vector<Need> theta = {
       {Need::Kind::error, Quantity::theta_x, 2, 0, 0.03, "theta_x_vs_grad"}};
-  // Bias bound 3.6/N against 0.25 × 0.032: every ladder step qualifies, the smallest wins.
+  // Bias bound 3.6/N against 0.25 × 0.032 needs N >= 450: the floor of 1% of the preset's N.
   const AccuracyPlan p = plan_accuracy(c, cases::Method::dsmc, theta, &m, 0);
   EXPECT_EQ(p.N, 2000);
   EXPECT_EQ(p.min_blocks, c.sampling.blocks);
   EXPECT_EQ(p.max_blocks, static_cast<int>(kMaxSamplingFactor * c.sampling.blocks * 100));
-  // A γ band of 2.4e-3: bias bound 4.5/N <= 6e-4 needs N >= 7500 → 10000 (1/20 of 2e5).
+  // A γ band of 2.4e-3: bias bound 4.5/N <= 6e-4 needs N >= 7500; 1.1e-3 needs N >= 16364,
+  // rounded up to two digits; 2e-5 would need 9e5, above the preset's N, which is kept.
   std::vector<Need> gam = {{Need::Kind::error, Quantity::gamma, 2, 2.4e-3, 0, "gt"}};
-  EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, gam, &m, 0).N, 10000);
+  EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, gam, &m, 0).N, 7500);
+  gam[0].abs = 1.1e-3;
+  EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, gam, &m, 0).N, 17000);
+  gam[0].abs = 2e-5;
+  const AccuracyPlan kept = plan_accuracy(c, cases::Method::dsmc, gam, &m, 0);
+  EXPECT_EQ(kept.N, 200000);
+  EXPECT_NE(kept.why.find("needs N >= 9e+05"), std::string::npos) << kept.why;
   // A floor from the preset and a missing model keep N where they must.
   EXPECT_EQ(plan_accuracy(c, cases::Method::dsmc, theta, &m, 50000).N, 50000);
   std::vector<Need> with_sign = theta;

@@ -76,9 +76,10 @@ struct AccuracyPlan {
   // One line: why, the block range, the needs.
   std::string summary() const;
 };
-// N: the smallest of the preset's N × {1/100, 1/50, 1/20, 1/10, 1/5, 1/2, 1}, not below n_min
-// and accepted by the case's limits, whose model bias (|c| + err)/N is at most kBiasFraction·τ
-// for every error need (τ at the model's extrapolated value); the preset's N with a sign need
+// N: the smallest N, two significant digits, not below n_min nor 1/100 of the preset's N and
+// accepted by the case's limits (raised by steps of 25% until they do), whose model bias
+// (|c| + err)/N is at most kBiasFraction·τ for every error need (τ at the model's
+// extrapolated value), the preset's N where that is not below it; the preset's N with a sign need
 // (a 1/N bias must be small beside |x|, unknown before the run), without a model, or with a
 // need whose quantity has no N term in the model (its bias at a smaller N is unknown: e.g.
 // haff_zeta, T_uniform, fitted by no study). Each sign need records the
