@@ -31,7 +31,6 @@ bool applies(const cases::Rule& r, cases::Method method, const std::string& pres
          (only.empty() || cases::glob_match(only, r.id));
 }
 
-// |dγ/da| of Grad's solution at a (central difference; the branch is smooth there).
 // x rounded up to two significant digits (at least 1).
 std::int64_t round_up(double x) {
   if (x <= 100) return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(x)));
@@ -39,6 +38,7 @@ std::int64_t round_up(double x) {
   return std::llround(std::ceil(x / unit * (1 - 1e-12)) * unit);
 }
 
+// |dγ/da| of Grad's solution at a (central difference; the branch is smooth there).
 double grad_slope(double alpha, double a, int d) {
   const double h = 1e-4;
   const theory::GradResult lo = theory::grad(alpha, a - h, d), hi = theory::grad(alpha, a + h, d);
