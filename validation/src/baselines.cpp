@@ -81,8 +81,10 @@ std::optional<Baseline> read_baseline(const std::string& dir, const std::string&
     }
     b.flow_class = j.value("class", std::string());
     if (j.contains("deviations"))
-      for (const auto& [k, v] : j.at("deviations").items())
+      for (const auto& [k, v] : j.at("deviations").items()) {
         b.deviations[k] = {from(v, "value"), from(v, "err")};
+        if (v.contains("shift")) b.shifts[k] = from(v, "shift");
+      }
     return b;
   } catch (const std::exception& e) {
     throw std::runtime_error(p + ": unreadable baseline: " + e.what());
@@ -101,8 +103,11 @@ json deviations(const std::vector<cases::Rule>& rules, const std::vector<Verdict
   };
   json dev = json::object();
   for (const Verdict& v : verdicts)
-    if (v.outcome != Outcome::skipped && std::isfinite(v.diff) && known(v.rule_id))
-      dev[v.rule_id] = value_json({v.diff, std::hypot(v.measured_err, v.expected_err)});
+    if (v.outcome != Outcome::skipped && std::isfinite(v.diff) && known(v.rule_id)) {
+      const double err = std::hypot(v.measured_err, v.expected_err);
+      dev[v.rule_id] = value_json({v.diff, err});
+      if (v.shift) dev[v.rule_id]["shift"] = num(round_to_error(*v.shift, err));
+    }
   return dev;
 }
 

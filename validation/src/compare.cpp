@@ -73,6 +73,7 @@ Verdict compare(const Check& c, Mode mode, const Comparand& x,
   v.measured_err = x.measured.err;
   v.expected = x.reference.value;
   v.expected_err = x.reference.err;
+  v.shift = x.shift;
   const std::string note = x.note.empty() ? "" : " (" + x.note + ")";
   const std::string head = fmt::format("{}: {}", c.id, c.quantity);
   bool ok = false;

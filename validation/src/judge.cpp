@@ -250,6 +250,12 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
         fmt::format("; extrapolated (trade model): {} {:+.3g}, a {:+.3g}", cases::name(q),
                     out.x.measured.value - v->value, ex.a.value - me0->a.value);
   }
+  // Comparand::shift: the extrapolated difference less the raw one (the raw value against the
+  // reference at the raw a), what a tracked deviation is compared by (judge()).
+  const auto set_shift = [&](double raw, std::optional<double> raw_reference) {
+    if (me != me0 && raw_reference && std::isfinite(*raw_reference))
+      out.x.shift = (out.x.measured.value - out.x.reference.value) - (raw - *raw_reference);
+  };
   switch (r.reference) {
     case Reference::grad: {
       if (!need_a()) return out;
@@ -264,12 +270,14 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
       out.x.reference = {*g, err};
       out.x.note = fmt::format("Grad at α = {}, a = {:.4g}, d = {}{}", me->alpha, me->a.value,
                                me->d, extrapolated);
+      set_shift(v->value, grad_value(q, me0->alpha, me0->a.value, me0->d));
       break;
     }
     case Reference::ns: {
       if (q == Quantity::haff_zeta) {
         out.x.reference = {ns_value(q, m.alpha, 0.0, m.d), 0.0};
         out.x.note = "ζ*(α) of SPEC §3, c_η = 1";
+        set_shift(v->value, out.x.reference.value);
         break;
       }
       if (!need_a()) return out;
@@ -288,6 +296,7 @@ Resolved numeric(const Measurement& m, const cases::Rule& r, const JudgeContext&
           "NS at α = {}, a_NS = c_η·a = {:.4g}, d = {}; measured rescaled to the NS convention "
           "(×{:.5g}, SPEC §2){}",
           me->alpha, ce * me->a.value, me->d, scale, extrapolated);
+      set_shift(v->value * scale, ns_value(q, me0->alpha, ce * me0->a.value, me0->d));
       break;
     }
     case Reference::exact: {
@@ -366,7 +375,7 @@ std::vector<Verdict> judge(const Measurement& m, cases::Method method,
     }
     const cases::Scope scope = cases::info(r.quantity).scope;
     if (scope == cases::Scope::sweep) throw std::logic_error("a sweep rule in a case (loader bug)");
-    const Resolved x = scope == cases::Scope::discrete ? discrete(m, r, ctx) : numeric(m, r, ctx);
+    Resolved x = scope == cases::Scope::discrete ? discrete(m, r, ctx) : numeric(m, r, ctx);
     if (!x.skip.empty()) {
       out.push_back(skipped(c, x.skip));
     } else if (!x.fail.empty()) {
@@ -375,8 +384,19 @@ std::vector<Verdict> judge(const Measurement& m, cases::Method method,
       std::optional<Value> recorded;
       if (r.known_deviation && ctx.baseline)
         if (const auto it = ctx.baseline->deviations.find(r.id);
-            it != ctx.baseline->deviations.end())
+            it != ctx.baseline->deviations.end()) {
           recorded = it->second;
+          // Recorded with the extrapolation of its day: compared with that replaced by this
+          // run's, i.e. raw deviation against raw deviation, so that a re-measured trade model
+          // does not move it.
+          const auto sh = ctx.baseline->shifts.find(r.id);
+          if (sh != ctx.baseline->shifts.end() && x.x.shift) {
+            recorded->value += *x.x.shift - sh->second;
+            x.x.note += fmt::format(
+                "; recorded deviation {:+.4g} re-extrapolated: shift {:+.3g} then, {:+.3g} now",
+                it->second.value, sh->second, *x.x.shift);
+          }
+        }
       out.push_back(compare(c, x.mode, x.x, recorded));
     }
   }

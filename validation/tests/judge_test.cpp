@@ -210,6 +210,42 @@ TEST(Judge, ExtrapolatedValuesAgainstTheory) {
   EXPECT_EQ(one(m, rule(Quantity::eta, Reference::grad)).outcome, gv::Outcome::fail);
 }
 
+TEST(Judge, TrackedDeviationComparedBeforeTheExtrapolation) {
+  // A known deviation recorded by an extrapolated run keeps what its extrapolation added (the
+  // shift). A later run judged with another trade model is compared raw against raw: the same
+  // raw η matches although its extrapolated deviation moved by 0.01 (7σ of the 3σ band
+  // 3·sqrt(2)·0.001); a raw η moved by 0.01 fails. A baseline without a shift (before
+  // 2026-12-22) is compared extrapolated against extrapolated, as before.
+  auto m = sample();  // a = 0.30
+  const auto g = th::grad(0.9, 0.30, 3);
+  ASSERT_TRUE(g.physical);
+  m.eta = {g.sol.eta * 0.9, 0.001};  // 10% under Grad: a known deviation
+  gc::Rule kd = rule(Quantity::eta, Reference::grad);
+  kd.id = "eta_vs_grad";
+  kd.known_deviation = true;
+  gv::JudgeContext ctx;
+  ctx.bias[Quantity::eta] = {0.01, 0.0};
+  const auto then = one(m, kd, ctx);
+  ASSERT_TRUE(then.shift);
+  EXPECT_NEAR(*then.shift, -0.01, 1e-12);
+  gv::Baseline b;
+  b.deviations[kd.id] = {then.diff, std::hypot(then.measured_err, then.expected_err)};
+  b.shifts[kd.id] = *then.shift;
+  ctx.baseline = &b;
+  ctx.bias[Quantity::eta] = {0.02, 0.0};  // the re-measured model
+  const auto now = one(m, kd, ctx);
+  EXPECT_EQ(now.outcome, gv::Outcome::known_deviation) << now.message;
+  EXPECT_NEAR(now.diff, then.diff - 0.01, 1e-12);
+  EXPECT_NE(now.message.find("re-extrapolated"), std::string::npos) << now.message;
+  m.eta.value += 0.01;  // the simulation moved
+  EXPECT_EQ(one(m, kd, ctx).outcome, gv::Outcome::fail);
+  m.eta.value -= 0.01;
+  b.shifts.clear();
+  EXPECT_EQ(one(m, kd, ctx).outcome, gv::Outcome::fail) << "extrapolated against extrapolated";
+  ctx.bias[Quantity::eta] = {0.01, 0.0};
+  EXPECT_EQ(one(m, kd, ctx).outcome, gv::Outcome::known_deviation);
+}
+
 TEST(Judge, NsConventionRescalingIsApplied) {
   // Reference "ns": the measurement (Grad convention) is rescaled to NS's by the vocabulary's
   // powers (SPEC §2: η* ∝ 1/c_η, γ ∝ c_η², a ∝ c_η). A Grad-convention η* = c_η·η*_NS passes at

@@ -347,6 +347,17 @@ TEST(Baseline, RecordHasProvenanceRoundedDigitsAndDeviations) {
   EXPECT_EQ(back->values.at(Quantity::gamma).value,
             gv::round_to_error(m.measured->gamma.value, m.measured->gamma.err));
   EXPECT_TRUE(back->deviations.count("lambda_vs_grad"));
+  EXPECT_TRUE(back->shifts.empty()) << "not extrapolated";
+  // Extrapolated (λ* less a bias of 0.01): the deviation keeps the shift that added.
+  ctx.bias[Quantity::lambda] = {0.01, 0.0};
+  const auto ex =
+      gv::make_baseline(m, c, gc::Method::dsmc, 42, gv::judge(m, gc::Method::dsmc, c.rules, ctx),
+                        {"ci", "granval baseline update", "c0ffee", "2026-01-01"});
+  const auto back_ex = write_and_read("baselines_rt_ex", ex, "system_C");
+  ASSERT_TRUE(back_ex);
+  EXPECT_NEAR(back_ex->shifts.at("lambda_vs_grad"), -0.01, 1e-6) << ex["deviations"].dump();
+  EXPECT_NEAR(back_ex->deviations.at("lambda_vs_grad").value,
+              back->deviations.at("lambda_vs_grad").value - 0.01, 1e-4);
   EXPECT_FALSE(gv::read_baseline(testing::TempDir() + "/baselines_rt", "default", "system_C",
                                  gc::Method::dsmc))
       << "baselines are per preset";

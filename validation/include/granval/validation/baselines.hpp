@@ -25,6 +25,9 @@ struct Baseline {
   std::map<cases::Quantity, Value> values;
   std::string flow_class;                   // "" if the run had none
   std::map<std::string, Value> deviations;  // rule id → measured − reference, combined error
+  // rule id → what the trade model's extrapolation added to that deviation (Comparand::shift),
+  // for the deviations of extrapolated runs (absent in baselines before 2026-12-22)
+  std::map<std::string, double> shifts;
 };
 
 std::string baseline_path(const std::string& dir, const std::string& preset,

@@ -39,6 +39,8 @@ struct Comparand {
   Value reference;                            // for Mode::equal the integer codes of class or sign
   std::string measured_text, reference_text;  // Mode::equal: the names ("CTy", "−")
   std::string note;  // what the reference is, e.g. "Grad at α = 0.9, a = 0.2438, d = 3"
+  // What the trade model's extrapolation added to measured − reference (nullopt: none).
+  std::optional<double> shift;
 };
 
 struct Verdict {
@@ -48,6 +50,7 @@ struct Verdict {
   double measured = 0, measured_err = 0, expected = 0, expected_err = 0;
   double diff = 0, allowed = 0;
   std::optional<Value> recorded;  // the known deviation recorded in the baseline
+  std::optional<double> shift;    // Comparand::shift of the difference
   std::string message;  // one line, without the source (the source goes once into a legend)
 };
 
