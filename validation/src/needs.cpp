@@ -242,14 +242,15 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
       if (Nn > n_need) n_need = Nn, binding = &n;
     }
     for (double N = n_need; N < static_cast<double>(N0); N *= 1.25) {
+      const std::int64_t n = round_up(N);
       cases::Case trial = c;
-      cases::set_particles(trial, method, round_up(N));
+      cases::set_particles(trial, method, n);
       try {
         cases::check_case(trial);
       } catch (const cases::CaseError&) {
         continue;
       }
-      p.N = round_up(N);
+      p.N = n;
       break;
     }
     if (p.N >= N0 && binding)
