@@ -4,6 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace granval::sim {
 
 LayerSampler::LayerSampler(int d, double h, int layers, double n_mean, std::int64_t particles,
@@ -52,11 +56,31 @@ void LayerSampler::add(const double* y, const V* vx, const V* vy, const V* vz, s
   batch_sums_.assign(kLanes * span * kRow, 0.0);
   for (std::int64_t i = 0; i < n; ++i) {
     const double x = vx[i], yy = vy[i], z = vz[i];  // (from float: exactly)
-    const double v2 = x * x + yy * yy + z * z;
     const std::size_t lane = static_cast<std::size_t>(i) % kLanes;
     double* a = &batch_sums_[(lane * span + static_cast<std::size_t>(batch_layer_[i] - lo)) * kRow];
+#if defined(__SSE2__)
+    // The 14 sums as 7 pairs of adjacent slots (Slot's order makes them pairs), each product
+    // and sum the same IEEE operation as add_moments' and in the same order per slot: the
+    // same sums bit for bit, with half the loads, adds and stores.
+    static_assert(kVx == kCount + 1 && kVz == kVy + 1 && kYY == kXX + 1 && kXY == kZZ + 1 &&
+                  kYZ == kXZ + 1 && kV2Y == kV2X + 1 && kV4 == kV2Z + 1);
+    const __m128d xy = _mm_set_pd(yy, x);   // [x, y] (low, high)
+    const __m128d sq = _mm_mul_pd(xy, xy);  // [x², y²]
+    const double v2 = (_mm_cvtsd_f64(sq) + _mm_cvtsd_f64(_mm_unpackhi_pd(sq, sq))) + z * z;
+    const __m128d vv = _mm_set1_pd(v2);
+    auto acc = [a](int s, __m128d p) { _mm_storeu_pd(a + s, _mm_add_pd(_mm_loadu_pd(a + s), p)); };
+    acc(kCount, _mm_set_pd(x, 1.0));                            // 1, x
+    acc(kVy, _mm_set_pd(z, yy));                                // y, z
+    acc(kXX, sq);                                               // x², y²
+    acc(kZZ, _mm_mul_pd(_mm_set_pd(x, z), _mm_set_pd(yy, z)));  // z², xy
+    acc(kXZ, _mm_mul_pd(xy, _mm_set1_pd(z)));                   // xz, yz
+    acc(kV2X, _mm_mul_pd(vv, xy));                              // v²x, v²y
+    acc(kV2Z, _mm_mul_pd(vv, _mm_set_pd(v2, z)));               // v²z, v⁴
+#else
+    const double v2 = x * x + yy * yy + z * z;
     add_moments(a, x, yy, z, v2);
     a[kV4] += v2 * v2;
+#endif
   }
   for (int k = lo; k <= hi; ++k) {
     double* a = &slot(k, kCount);

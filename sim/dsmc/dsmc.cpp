@@ -775,6 +775,7 @@ class Engine final : public RunMethod {
         pi[b] = s + ir, pj[b] = s + jr;
         for (const std::int64_t q : {pi[b], pj[b]}) {
           __builtin_prefetch(&vx_[q]), __builtin_prefetch(&vy_[q]), __builtin_prefetch(&vz_[q]);
+          if (smp_) __builtin_prefetch(&y_[q]);  // for book_collision
         }
       }
       for (int b = 0; b < nb; ++b) collide_pair(k, pi[b], pj[b], alpha, w);
@@ -829,26 +830,30 @@ class Engine final : public RunMethod {
       // Energy lost: (m/4)(1 − α²)(σ̂·g)² (m = 1).
       const double loss = 0.25 * (1.0 - alpha * alpha) * sg2;
       w.diss += loss;
-      if (smp_) {
-        // Booked at the partners' own heights (i and j are exchangeable random picks, so the
-        // collision is counted at y_i; the loss is split between y_i and y_j): booking at the
-        // pair midpoint would pile collisions up at cell centres, visible as ±10% ripples
-        // when cells are wider than layers (hot side).
-        w.part->add_collision(y_[i]);
-        if (diag_on_) {
-          w.diss_layer[smp_->layer_of(y_[i])] += 0.5 * loss;
-          w.diss_layer[smp_->layer_of(y_[j])] += 0.5 * loss;
-        }
-        // Collisional transfer between the partners' heights (cells have a finite width):
-        // i gives j the momentum p and the energy ΔE_j + loss/2, so that with the loss split
-        // as above each particle's energy change is booked where it is; the sampled P_ij and
-        // q_i include this transfer, as for MD.
-        // ΔE_j = ½(v_j'² − v_j²) = p·v_j' − p²/2, v_j' = v_j + p already stored.
-        const double dEj =
-            px * vx_[j] + py * vy_[j] + pz * vz_[j] - 0.5 * (px * px + py * py + pz * pz);
-        w.part->add_collisional(y_[i], {0.0, y_[j] - y_[i], 0.0}, {px, py, pz}, dEj + 0.5 * loss);
-      }
+      if (smp_) book_collision(i, j, {px, py, pz}, loss, w);
     }
+  }
+
+  // The sampling of collision (i, j), at the partners' own heights (i and j are exchangeable
+  // random picks, so the collision is counted at y_i; the loss is split between y_i and y_j):
+  // booking at the pair midpoint would pile collisions up at cell centres, visible as ±10%
+  // ripples when cells are wider than layers (hot side). Out of line, so that collide_pair
+  // stays small enough to be inlined into collide_cell's loop: sampled steps 1% faster than
+  // with this inlined (bench/RESULTS.md).
+  [[gnu::noinline]] void book_collision(std::int64_t i, std::int64_t j, const Vec3& p, double loss,
+                                        CellWork& w) {
+    if (diag_on_) {
+      w.diss_layer[smp_->layer_of(y_[i])] += 0.5 * loss;
+      w.diss_layer[smp_->layer_of(y_[j])] += 0.5 * loss;
+    }
+    // Collisional transfer between the partners' heights (cells have a finite width): i gives
+    // j the momentum p and the energy ΔE_j + loss/2, so that with the loss split as above each
+    // particle's energy change is booked where it is; the sampled P_ij and q_i include this
+    // transfer, as for MD. ΔE_j = ½(v_j'² − v_j²) = p·v_j' − p²/2, v_j' = v_j + p already
+    // stored.
+    const double dEj =
+        p.x * vx_[j] + p.y * vy_[j] + p.z * vz_[j] - 0.5 * (p.x * p.x + p.y * p.y + p.z * p.z);
+    w.part->add_collision_along_y(y_[i], y_[j] - y_[i], p, dEj + 0.5 * loss);
   }
 
   // A cell's share of the sampling into the run's sampler (after each pass, in cell order).

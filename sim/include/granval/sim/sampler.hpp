@@ -67,6 +67,24 @@ class LayerSampler {
       add_collisional_split(y1, r12, dp, dE);
   }
 
+  // DSMC's booking of one collision, whose partners are displaced along y only: the same
+  // sums as add_collision(y1) and add_collisional(y1, {0, dy, 0}, dp, dE), without the terms
+  // that vanish and with the layer of y1 computed once.
+  void add_collision_along_y(double y1, double dy, const Vec3& dp, double dE) {
+    const int k = layer_of(y1);
+    touch(k);
+    double* a = &slot(k, kCount);
+    a[kColl] += 1.0;
+    if (k != layer_of(y1 + dy)) {
+      add_collisional_split(y1, {0.0, dy, 0.0}, dp, dE);
+      return;
+    }
+    a[kCyy] += dp.y * dy;
+    a[kCxy] += dp.x * dy;
+    a[kCyz] += dp.z * dy;
+    a[kQcy] += dE * dy;
+  }
+
   // Closes the block: duration = simulated time the block covered. Writes block `b` of `out`
   // (which must have been resized) and resets the accumulators.
   void end_block(double duration, int b, LayerProfiles& out);
