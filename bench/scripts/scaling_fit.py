@@ -70,7 +70,10 @@ def main():
     for b in data["benchmarks"]:
         if b.get("run_type") == "aggregate":
             continue
-        name = b["name"].split("/")[0].removeprefix("BM_").removesuffix("Scaling").upper()
+        # The series: the benchmark's name and its arguments after N (EdmdRegions: the window
+        # in 1/100 time units), without Google Benchmark's min_time:/repeats: suffixes.
+        parts = [p for p in b["name"].split("/") if ":" not in p]
+        name = "/".join([parts[0].removeprefix("BM_").removesuffix("Scaling").upper()] + parts[2:])
         series.setdefault(name, []).append((b["N"], b["ns_per_particle_time"]))
         bytes_pp.setdefault(name, []).append((b["N"], b["bytes_per_particle"]))
     for name, pts in series.items():
