@@ -37,9 +37,10 @@ EdmdSystem::EdmdSystem(const EdmdConfig& cfg, std::vector<Vec3> r, std::vector<V
     }
     cell_insert(static_cast<int>(i));
   }
+  relabel();  // first, so that the overlap check reads neighbours close in memory
   if (max_overlap() > 1e-12 * cfg.sigma)
     throw std::invalid_argument("edmd: initial configuration has overlapping particles");
-  sort_particles();
+  predict_all();
 }
 
 EdmdSystem::EdmdSystem(const EdmdConfig& cfg, const EdmdState& st, Rng* rng)
@@ -151,6 +152,11 @@ void EdmdSystem::init_grid(std::size_t N, const std::vector<Vec3>* v, const int*
 }
 
 void EdmdSystem::sort_particles() {
+  relabel();
+  predict_all();
+}
+
+void EdmdSystem::relabel() {
   const int N = static_cast<int>(p_.size());
   for (int i = 0; i < N; ++i) advance(i, now_);
   std::vector<int> order(N);
@@ -167,6 +173,10 @@ void EdmdSystem::sort_particles() {
   cold_.swap(cold);
   std::fill(head_.begin(), head_.end(), -1);
   for (int i = N - 1; i >= 0; --i) cell_insert(i);  // lists in increasing index order
+}
+
+void EdmdSystem::predict_all() {
+  const int N = static_cast<int>(p_.size());
   s_.assign(N, Sched{});
   for (int i = 0; i < N; ++i) {
     scan_full(i);

@@ -165,7 +165,9 @@ class EdmdSystem {
 
   // Relabels the particles in cell order (so that neighbours are neighbours in memory) and
   // predicts every event anew, at now_. Done at construction and at resync().
-  void sort_particles();
+  void sort_particles();  // relabel(), then predict_all()
+  void relabel();         // the particles (and cell lists) in cell order, all moved to now_
+  void predict_all();     // every particle's events anew, and the calendar
   // Checks cfg_, sizes the cell grid (shaped by the velocities v, or as given by nc) and the
   // arrays.
   void init_grid(std::size_t N, const std::vector<Vec3>* v, const int* nc);
