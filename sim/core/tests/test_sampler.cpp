@@ -148,6 +148,22 @@ TEST(LayerSampler, CollisionalTransferSharedByLength) {
   EXPECT_NEAR(out.at(Field::qy, 0, 0), 0.0, 1e-12);
 }
 
+// DSMC's one-call booking (partners displaced along y) adds exactly the sums of add_collision
+// and add_collisional with r12 = (0, dy, 0): within a layer, across layers, beyond a wall.
+TEST(LayerSampler, CollisionAlongYEqualsCountAndTransfer) {
+  LayerSampler two(3, 3.0, 3, 1.0, 4, 1.0), one(3, 3.0, 3, 1.0, 4, 1.0);
+  const double pairs[][2] = {{-1.2, 0.3}, {-1.2, 2.1}, {0.1, 0.4}, {1.4, -1.6}, {0.7, -0.2}};
+  for (const auto& [y, dy] : pairs) {
+    const Vec3 dp{0.3 - y, 1.1 * dy, -0.7};
+    const double dE = 0.25 + y * dy;
+    two.add_collision(y);
+    two.add_collisional(y, {0.0, dy, 0.0}, dp, dE);
+    one.add_collision_along_y(y, dy, dp, dE);
+  }
+  EXPECT_EQ(one.raw(), two.raw());
+  EXPECT_NE(one.raw(), std::vector<double>(one.raw().size(), 0.0));
+}
+
 // layer_of clamps positions on or outside the walls into the edge layers.
 TEST(LayerSampler, LayerOfClamps) {
   LayerSampler s(3, 15.0, 25, 1.0, 10, 1.0);
