@@ -49,14 +49,20 @@ void BM_DsmcScaling(benchmark::State& st) {
   st.counters["cells"] = s.cells();
 }
 
-void BM_EdmdScaling(benchmark::State& st) {
+// The periodic φ = 0.007 elastic cube of N spheres (mean free path 1).
+sim::EdmdConfig periodic_cube(std::int64_t N) {
   sim::EdmdConfig cfg;
-  const std::int64_t N = st.range(0);
   cfg.sigma = sim::sigma_for_solid_fraction(3, 0.007);
   cfg.alpha = 1.0;
   cfg.walls = false;
   const double n = sim::n_sigma_for_unit_mfp(3) / (cfg.sigma * cfg.sigma);
   cfg.Lx = cfg.Ly = cfg.Lz = std::cbrt(static_cast<double>(N) / n);
+  return cfg;
+}
+
+void BM_EdmdScaling(benchmark::State& st) {
+  const std::int64_t N = st.range(0);
+  const sim::EdmdConfig cfg = periodic_cube(N);
   sim::Rng rng(1);
   std::vector<sim::Vec3> r, v;
   sim::EdmdSystem::random_state(cfg, N, 1.0, 0.0, 0.0, rng, r, v);
@@ -84,12 +90,7 @@ void BM_EdmdRegions(benchmark::State& st) {
   constexpr std::int64_t kRegion = 10000;
   const std::int64_t N = st.range(0);
   const double window = static_cast<double>(st.range(1)) / 100.0;
-  sim::EdmdConfig cfg;
-  cfg.sigma = sim::sigma_for_solid_fraction(3, 0.007);
-  cfg.alpha = 1.0;
-  cfg.walls = false;
-  const double n = sim::n_sigma_for_unit_mfp(3) / (cfg.sigma * cfg.sigma);
-  cfg.Lx = cfg.Ly = cfg.Lz = std::cbrt(static_cast<double>(kRegion) / n);
+  const sim::EdmdConfig cfg = periodic_cube(kRegion);
   const std::int64_t K = N / kRegion;
   std::vector<sim::Rng> rngs;
   for (std::int64_t k = 0; k < K; ++k) rngs.emplace_back(static_cast<std::uint64_t>(k + 1));

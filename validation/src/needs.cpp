@@ -253,7 +253,7 @@ AccuracyPlan plan_accuracy(const cases::Case& c, cases::Method method, std::vect
       p.N = n;
       break;
     }
-    if (p.N >= N0 && binding)
+    if (binding && n_need >= static_cast<double>(N0))  // (else a trial at or above N0 was taken)
       why =
           fmt::format("N kept at {}: {} ({}) needs N >= {:.3g} (1/N bias bound {:.2g}/N <= {:.2g})",
                       N0, binding->rule, cases::name(binding->quantity), n_need,
